@@ -1,0 +1,74 @@
+#pragma once
+// What every case executable shares: its options, the run of a scene with monitors, VTK frames
+// and the energy ledger, and summary.json. A case's own file then reads as a recipe: run, compare
+// with its reference, report.
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cdem/fem/block_solver.hpp"
+#include "cdem/fem/monitors.hpp"
+#include "cdem/fem/scene.hpp"
+#include "cdem/fem/scheduler.hpp"
+
+namespace cdem {
+
+struct CaseOptions {
+  std::string name;    // the case, e.g. "wave_bar"
+  std::string out;     // --out DIR (default out/<case>)
+  std::string scene;   // --scene FILE (default scenes/<case>.json)
+  std::string model = "fem";
+  int level = 0;       // --level K: each level halves the cell size
+  int threads = 0;     // --threads N (0: OpenMP's default)
+  bool quick = false;  // --quick: a short run for CI
+  bool plot = true;    // --no-plot skips the PNG
+};
+
+// Parses the common options; prints usage and exits on --help; InputError on a bad option.
+CaseOptions parse_case_options(const std::string& name, int argc, char** argv);
+
+// The folder of the source tree's scenes/ and scripts/, found next to the executable's build tree.
+std::string source_dir();
+
+class CaseRun {
+ public:
+  explicit CaseRun(CaseOptions opt);
+  CaseRun(CaseOptions opt, Scene scene);  // a scene already in memory (tests)
+
+  // Prints the resolved scene, runs to t_end (or equilibrium), samples monitors, writes frames,
+  // monitors.csv and profile.csv, and fills the standard summary keys.
+  void run();
+  // Adds an error (against a reference) or a value to summary.json.
+  void error(const std::string& key, double v) { summary_["errors"][key] = v; }
+  void value(const std::string& key, double v) { summary_["values"][key] = v; }
+  // Writes summary.json and, unless --no-plot, draws the case's PNG with scripts/plot_case.py.
+  void finish();
+
+  const CaseOptions& options() const { return opt_; }
+  const Scene& scene() const { return scene_; }
+  BlockSolver& blocks() { return blocks_; }
+  const BlockMonitors& monitors() const { return *monitors_; }
+  const RunResult& result() const { return result_; }
+  const nlohmann::json& summary() const { return summary_; }
+  double t_end() const { return t_end_; }
+
+ private:
+  CaseOptions opt_;
+  Scene scene_;
+  BlockSolver blocks_;
+  Scheduler scheduler_;
+  std::unique_ptr<BlockMonitors> monitors_;
+  RunResult result_;
+  nlohmann::json summary_;
+  double t_end_ = 0;
+};
+
+// Runs `body` and turns the two kinds of failure into a message and an exit code:
+// 2 for bad input, 3 for a run that went unstable.
+int case_main(const std::function<void()>& body);
+
+// Relative L2 error of `a` against `b`: ||a - b|| / ||b||.
+double rel_l2(const std::vector<double>& a, const std::vector<double>& b);
+
+}  // namespace cdem

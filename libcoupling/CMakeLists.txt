@@ -1,0 +1,6 @@
+# libcoupling: point-edge springs (particle-edge, vertex-edge) and rigid walls, over both solvers.
+file(GLOB CDEM_COUPLING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(cdem_coupling ${CDEM_COUPLING_SOURCES})
+add_library(cdem::coupling ALIAS cdem_coupling)
+target_include_directories(cdem_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cdem_coupling PUBLIC cdem::fem cdem::pcmm)

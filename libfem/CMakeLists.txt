@@ -1,0 +1,13 @@
+# libfem: the base layer. Blocks (nodes, triangles), the constant-strain-triangle kernel,
+# materials, boundary conditions, the shared scheduler, VTK output, scene reading.
+file(GLOB CDEM_FEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(cdem_fem ${CDEM_FEM_SOURCES})
+add_library(cdem::fem ALIAS cdem_fem)
+target_include_directories(cdem_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cdem_fem
+  PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
+  PRIVATE Eigen3::Eigen SuiteSparse::CHOLMOD ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS cdem_fem MODULES ${VTK_LIBRARIES})
+# GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 reductions (its own
+# intrinsics header, _mm256_undefined_pd); silence it for the one file that uses Eigen.
+set_source_files_properties(src/static_elastic.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

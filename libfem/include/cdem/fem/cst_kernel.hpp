@@ -1,0 +1,106 @@
+#pragma once
+// The constant-strain triangle in incremental (rate) form, METHOD.md section 5. One kernel serves
+// block elements (libfem) and PCMM elements (libpcmm): the caller supplies the old stress (an
+// element's own for blocks, the mean of its three particles' for PCMM, P11) and the force scale
+// (1 for blocks, 1/N for PCMM, P14).
+#include <algorithm>
+#include <cmath>
+
+#include "cdem/fem/material.hpp"
+
+namespace cdem {
+
+// What one element update produces.
+struct CstResult {
+  Stress sigma;        // new stress (P9, after the rotation and the plastic correction P12)
+  double f[6];         // nodal forces fx0, fy0, fx1, fy1, fx2, fy2, already scaled (P13, P14)
+  double deps[3];      // strain increment xx, yy, xy (tensor component), P7
+  double work;         // stress work S * mid-step stress : deps, for the energy ledger
+  double twice_area;   // 2S in the current configuration; <= 0 means the element inverted
+};
+
+// Copies the three corners' 2-vectors of a node array (positions or velocities) into out.
+inline void gather_corners(const double* a, const int t[3], double out[6]) {
+  for (int k = 0; k < 3; ++k) {
+    out[2 * k] = a[2 * t[k]];
+    out[2 * k + 1] = a[2 * t[k] + 1];
+  }
+}
+
+// Shape-function gradients times 2S (edge-normal form of the Gauss formula P6):
+// dN_a/dx = b[a] / 2S, dN_a/dy = c[a] / 2S.
+struct CstGradients {
+  double b[3], c[3], twice_area;
+};
+
+inline CstGradients cst_gradients(const double x[6]) {
+  CstGradients g;
+  g.b[0] = x[3] - x[5];  // y1 - y2
+  g.b[1] = x[5] - x[1];  // y2 - y0
+  g.b[2] = x[1] - x[3];  // y0 - y1
+  g.c[0] = x[4] - x[2];  // x2 - x1
+  g.c[1] = x[0] - x[4];  // x0 - x2
+  g.c[2] = x[2] - x[0];  // x1 - x0
+  g.twice_area = g.c[2] * (x[5] - x[1]) - (x[4] - x[0]) * (x[3] - x[1]);
+  return g;
+}
+
+// Trial stress: old stress rotated objectively, plus the elastic increment. Returns the gradients.
+// The Jaumann spin (an Open point of METHOD.md 5) is integrated as the Hughes-Winget rotation
+// R = (1 - W/2)^-1 (1 + W/2): exactly orthogonal, so a rigid rotation keeps the principal stresses
+// to round-off, and it costs no trigonometric call.
+inline CstGradients cst_trial(const double x[6], const double v[6], const Stress& old, const Material& m,
+                              double dt, CstResult& r) {
+  const CstGradients g = cst_gradients(x);
+  const double inv = 1.0 / g.twice_area;
+  // Velocity gradient L_ij = sum_a v_ai dN_a/dx_j (P6).
+  const double lxx = (v[0] * g.b[0] + v[2] * g.b[1] + v[4] * g.b[2]) * inv;
+  const double lxy = (v[0] * g.c[0] + v[2] * g.c[1] + v[4] * g.c[2]) * inv;
+  const double lyx = (v[1] * g.b[0] + v[3] * g.b[1] + v[5] * g.b[2]) * inv;
+  const double lyy = (v[1] * g.c[0] + v[3] * g.c[1] + v[5] * g.c[2]) * inv;
+  r.deps[0] = lxx * dt;  // P7
+  r.deps[1] = lyy * dt;
+  r.deps[2] = 0.5 * (lxy + lyx) * dt;
+  // Rotation by the spin angle w = (dvy/dx - dvx/dy)/2 * dt, counter-clockwise.
+  const double w = 0.5 * (lyx - lxy) * dt;
+  const double q = 1.0 / (1.0 + 0.25 * w * w);
+  const double cs = (1.0 - 0.25 * w * w) * q, sn = w * q;
+  const double c2 = cs * cs, s2 = sn * sn, csn = cs * sn;
+  Stress s;
+  s.xx = c2 * old.xx - 2 * csn * old.xy + s2 * old.yy;
+  s.yy = s2 * old.xx + 2 * csn * old.xy + c2 * old.yy;
+  s.xy = csn * (old.xx - old.yy) + (c2 - s2) * old.xy;
+  s.zz = old.zz;
+  // Elastic increment P8 with dtheta = deps_xx + deps_yy (P10, plane strain).
+  const double lam = m.K - 2.0 * m.G / 3.0;
+  const double dth = r.deps[0] + r.deps[1];
+  r.sigma.xx = s.xx + 2 * m.G * r.deps[0] + lam * dth;
+  r.sigma.yy = s.yy + 2 * m.G * r.deps[1] + lam * dth;
+  r.sigma.xy = s.xy + 2 * m.G * r.deps[2];
+  r.sigma.zz = s.zz + lam * dth;
+  // Keep the rotated old stress for the work integral (the rotation itself does no work).
+  r.work = s.xx * r.deps[0] + s.yy * r.deps[1] + 2 * s.xy * r.deps[2];
+  r.twice_area = g.twice_area;
+  return g;
+}
+
+// Nodal forces F_a = -scale * S * sigma . grad N_a (P13, P14; minus with outward normals) and the
+// stress work S * (old + new)/2 : deps.
+inline void cst_forces(const CstGradients& g, double scale, CstResult& r) {
+  const Stress& s = r.sigma;
+  r.work = 0.25 * g.twice_area *
+           (r.work + s.xx * r.deps[0] + s.yy * r.deps[1] + 2 * s.xy * r.deps[2]);
+  const double h = -0.5 * scale;
+  for (int a = 0; a < 3; ++a) {
+    r.f[2 * a] = h * (s.xx * g.b[a] + s.xy * g.c[a]);
+    r.f[2 * a + 1] = h * (s.xy * g.b[a] + s.yy * g.c[a]);
+  }
+}
+
+// Largest eigenvalue omega^2 of M^-1 K for one element with lumped masses rho*S/3 (METHOD.md 11).
+// By the element eigenvalue theorem the mesh's highest frequency is at most the largest element's,
+// so dt = 2/omega is a stable step. omega^2 = (3/rho) * lambda_max(B^T D B), and the nonzero
+// eigenvalues of B^T D B are those of the 3x3 matrix D^(1/2) B B^T D^(1/2).
+double cst_omega_max_sq(const double x[6], const Material& m);
+
+}  // namespace cdem

@@ -1,0 +1,61 @@
+#pragma once
+// Monitors of a block run: point probes that follow the material point where they start, node
+// sets (the sum of their reaction forces rx, ry and their mean displacement ux, uy), and a
+// vertical line profile. Columns of monitors.csv are `t`,
+// then `<monitor>.<quantity>` (DESIGN.md output conventions).
+#include <array>
+#include <string>
+#include <vector>
+
+#include "cdem/fem/block_solver.hpp"
+#include "cdem/fem/scene.hpp"
+
+namespace cdem {
+
+// A material point of a block: its element and barycentric weights in the reference mesh.
+struct MaterialPoint {
+  int element = -1;
+  double w[3] = {0, 0, 0};
+};
+
+// Locates (x, y) in the reference configuration; element -1 if it lies in no element.
+MaterialPoint locate(const BlockSolver& b, double x, double y);
+
+// The value of a point quantity (see point_quantities()) at a material point.
+double point_value(const BlockSolver& b, const MaterialPoint& p, const std::string& quantity);
+
+struct ProfileRow {
+  double y, ux, uy, sxx, syy, sxy;
+};
+
+class BlockMonitors {
+ public:
+  BlockMonitors(const Scene& scene, const BlockSolver& blocks);
+  void sample(double t);
+  const std::vector<std::string>& columns() const { return columns_; }
+  const std::vector<std::vector<double>>& rows() const { return rows_; }
+  std::vector<double> series(const std::string& column) const;  // throws if there is no such column
+  void write_csv(const std::string& path) const;
+  std::vector<ProfileRow> profile() const;
+  void write_profile_csv(const std::string& path) const;
+  bool has_profile() const { return profile_.enabled; }
+
+ private:
+  const BlockSolver& b_;
+  struct Probe {
+    MaterialPoint at;
+    std::vector<std::string> quantities;
+  };
+  std::vector<Probe> probes_;
+  std::vector<std::vector<int>> reaction_nodes_;
+  ProfileSpec profile_;
+  std::vector<MaterialPoint> profile_points_;
+  std::vector<std::string> columns_;
+  std::vector<std::vector<double>> rows_;
+};
+
+// The nodes a selection names.
+std::vector<int> select_nodes(const BlockSolver& b, const Selection& s);
+int block_index(const BlockSolver& b, const std::string& name);
+
+}  // namespace cdem

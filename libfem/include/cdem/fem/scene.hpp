@@ -1,0 +1,92 @@
+#pragma once
+// A scene file (DESIGN.md "Scene files and executables"): materials, blocks with their meshes,
+// boundary conditions, gravity, damping, time control, monitors and output, read once through
+// Params so that every key is declared with its default and range in one place (scene.cpp).
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cdem/fem/boundary.hpp"
+#include "cdem/fem/material.hpp"
+#include "cdem/fem/mesh.hpp"
+#include "cdem/fem/params.hpp"
+#include "cdem/fem/scheduler.hpp"
+
+namespace cdem {
+
+// A mesh read from a file, or a rectangle made here (refined by --level).
+struct MeshSpec {
+  std::string file;  // non-empty: read with VTK's readers
+  double origin[2] = {0, 0}, size[2] = {1, 1};
+  int cells[2] = {1, 1};  // at level 0; each level doubles both
+  MeshPattern pattern = MeshPattern::alternating;
+};
+
+struct BlockSpec {
+  std::string name, material;
+  MeshSpec mesh;
+};
+
+// A set of nodes of one block: a side of its bounding box, or a box.
+struct Selection {
+  std::string block, side;   // side empty: use box
+  double box[4] = {0, 0, 0, 0};
+  double tol = 0;            // distance from the side that still counts as on it
+};
+
+struct BoundarySpec {
+  Selection where;
+  bool fix[2] = {false, false};
+  std::optional<VelocityFunction> velocity[2];
+  bool viscous = false;
+};
+
+struct PointMonitorSpec {
+  std::string name;
+  double at[2];
+  std::vector<std::string> quantities;
+};
+
+struct ReactionMonitorSpec {
+  std::string name;
+  Selection where;
+};
+
+struct ProfileSpec {     // a vertical line x = const, sampled at n points from y0 to y1
+  bool enabled = false;
+  double x = 0, y0 = 0, y1 = 0;
+  int n = 0;
+};
+
+struct Scene {
+  std::string name, file;
+  std::map<std::string, Material> materials;
+  std::vector<BlockSpec> blocks;
+  std::vector<BoundarySpec> boundaries;
+  double gravity[2] = {0, 0};
+  double local_damping = 0;
+  RunControl time;
+  double quick_t_end = 0;   // t_end under --quick
+  std::vector<PointMonitorSpec> points;
+  std::vector<ReactionMonitorSpec> reactions;
+  ProfileSpec profile;
+  int monitor_samples = 2000;  // rows of monitors.csv over the run, at most
+  int frames = 20;             // VTK frames over the run
+  nlohmann::json resolved;     // every value used, defaults included
+};
+
+// The quantities a point monitor can report.
+const std::vector<std::string>& point_quantities();
+
+// Reads and checks a scene; every error names the file and the key.
+Scene load_scene(const std::string& path);
+Scene parse_scene(const nlohmann::json& j, const std::string& file);
+
+// Material checks of the foundation issue: E > 0, rho > 0, -1 < nu < 0.5, 0 <= phi < 90,
+// C >= 0, T >= 0; for water K > 0.
+Material parse_material(Params& p, const std::string& name);
+
+}  // namespace cdem

@@ -1,0 +1,60 @@
+#pragma once
+// The shared scheduler (DESIGN.md "One step, one scheduler"). It owns time. Each step runs the
+// phases in this fixed order, one virtual call per solver per phase:
+//   1. update topology   2. clear forces   3. internal forces   4. contact forces
+//   5. boundary and damping forces   6. integrate   7. observers (monitors, ledger, output)
+//   8. the next dt = safety * min over solvers of the stable step
+// and it stops with a message naming the step and the entity when the step collapses.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cdem/fem/energy.hpp"
+#include "cdem/fem/solver.hpp"
+
+namespace cdem {
+
+struct RunControl {
+  double t_end = 0;
+  double safety = 0.8;             // dt = safety * stable step
+  long max_steps = -1;             // < 0: no limit
+  double equilibrium_ratio = 0;    // > 0: stop when max unbalanced / mean applied force falls below it
+  int equilibrium_every = 100;     // how often (steps) the equilibrium ratio is checked
+  int dt_every = 1;                // how often (steps) the stable step is recomputed
+  double dt_collapse_ratio = 1e-3; // stop when dt falls below this fraction of the first step
+  bool progress = false;           // print progress to stderr
+};
+
+struct RunResult {
+  long steps = 0;
+  double t = 0;
+  double dt = 0;                 // the last step taken
+  std::string dt_limited_by;
+  double equilibrium_ratio = 0;  // last measured (0 if never checked)
+  bool reached_equilibrium = false;
+};
+
+class Scheduler {
+ public:
+  void add(Solver* s) { solvers_.push_back(s); }
+  // Called after every step (phase 7) with the state at the end of the step.
+  using Observer = std::function<void(const StepInfo& done, const RunResult& so_far)>;
+  void add_observer(Observer o) { observers_.push_back(std::move(o)); }
+
+  RunResult run(const RunControl& c);
+  // The ledger assembled from every solver, with the balance error.
+  EnergyLedger ledger() const;
+
+  // Names of the phases as run, in order, when tracing is on (the step-order test uses it).
+  void trace(std::vector<std::string>* out) { trace_ = out; }
+
+ private:
+  DtEstimate stable_dt() const;
+  std::vector<Solver*> solvers_;
+  std::vector<Observer> observers_;
+  std::vector<std::string>* trace_ = nullptr;
+  mutable double initial_energy_ = 0, energy_scale_ = 0;
+  mutable bool have_initial_ = false;
+};
+
+}  // namespace cdem

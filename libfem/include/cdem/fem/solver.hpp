@@ -1,0 +1,56 @@
+#pragma once
+// The interface through which each solver (blocks, particles, a contact set) takes part in the
+// shared step (DESIGN.md "One step, one scheduler"). The scheduler makes one virtual call per
+// solver per phase; the loops inside are free functions over flat arrays.
+#include <limits>
+#include <string>
+
+namespace cdem {
+
+struct EnergyLedger;
+
+// Where the current step is, for the phases and for error messages.
+struct StepInfo {
+  long step = 0;   // index of the step being taken (0 for the first)
+  double t = 0;    // time at the start of the step
+  double dt = 0;   // the step
+};
+
+// A stable time step and the entity that limits it, e.g. "block 'bar' element 17".
+struct DtEstimate {
+  double dt = std::numeric_limits<double>::infinity();
+  std::string limited_by = "none";
+};
+
+// How far a quasi-static run is from equilibrium: the largest unbalanced force on a free degree
+// of freedom, and the mean magnitude of the applied (internal plus external) force per node.
+struct ForceBalance {
+  double max_unbalanced = 0;
+  double mean_applied = 0;
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual std::string name() const = 0;
+
+  // Phase 8 (and before the first step): the largest stable step of this solver.
+  virtual DtEstimate stable_dt() const = 0;
+  // Phase 1: neighbour lists, element rebuild, contact detection.
+  virtual void update_topology(const StepInfo&) {}
+  // Phase 2.
+  virtual void clear_forces() = 0;
+  // Phase 3: deformation forces from the elements.
+  virtual void internal_forces(const StepInfo&) {}
+  // Phase 4 is owned by contact sets, which write into other solvers' force arrays.
+  virtual void contact_forces(const StepInfo&) {}
+  // Phase 5: gravity, viscous boundaries, then local damping on the total force.
+  virtual void boundary_forces(const StepInfo&) {}
+  // Phase 6: central difference update; checks for NaN/Inf and names the entity.
+  virtual void integrate(const StepInfo&) = 0;
+  // Phase 7: adds this solver's energies to the ledger.
+  virtual void add_energy(EnergyLedger&) const {}
+  virtual ForceBalance force_balance() const { return {}; }
+};
+
+}  // namespace cdem

@@ -1,0 +1,455 @@
+#include "cdem/fem/block_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "cdem/fem/constitutive.hpp"
+#include "cdem/fem/cst_kernel.hpp"
+#include "cdem/fem/energy.hpp"
+#include "cdem/fem/errors.hpp"
+#include "cdem/fem/parallel.hpp"
+
+namespace cdem {
+
+namespace {
+
+// Element update (METHOD.md 5) over one block's elements: trial stress, plastic correction,
+// nodal forces into the per-element buffer. Returns {stress work, number of inverted elements}.
+template <MaterialModel M>
+std::array<double, 2> update_element_range(int begin, int end, const std::array<int, 3>* tri, const double* x,
+                                      const double* v, const Material& mat, double dt, Stress* stress,
+                                      double* plastic_strain, YieldRegion* region,
+                                      std::array<double, 6>* elem_force) {
+  return chunked_reduce<2>(end - begin, [&](int cb, int ce, std::array<double, 2>& acc) {
+    for (int i = cb; i < ce; ++i) {
+      const int e = begin + i;
+      const auto& t = tri[e];
+      double xe[6];
+      gather_corners(x, t.data(), xe);
+      double ve[6];
+      gather_corners(v, t.data(), ve);
+      CstResult r;
+      const CstGradients g = cst_trial(xe, ve, stress[e], mat, dt, r);
+      if (!(r.twice_area > 0)) acc[1] += 1;
+      if constexpr (M != MaterialModel::elastic) {
+        double dg = 0;
+        region[e] = plastic_correction<M>(r.sigma, mat, &dg);
+        plastic_strain[e] += dg;
+      }
+      cst_forces(g, 1.0, r);
+      stress[e] = r.sigma;
+      std::copy(r.f, r.f + 6, elem_force[e].begin());
+      acc[0] += r.work;
+    }
+  });
+}
+
+}  // namespace
+
+int BlockSolver::add_block(const std::string& name, const TriMesh& mesh, const Material& material) {
+  if (finalized_) throw std::logic_error("BlockSolver::add_block after finalize");
+  Block b;
+  b.name = name;
+  b.material = material;
+  b.material.finalize();
+  b.node_begin = num_nodes();
+  b.elem_begin = num_elements();
+  x0.insert(x0.end(), mesh.xy.begin(), mesh.xy.end());
+  mass.resize(mass.size() + mesh.num_nodes(), 0.0);
+  for (const auto& t : mesh.tri) tri.push_back({t[0] + b.node_begin, t[1] + b.node_begin, t[2] + b.node_begin});
+  b.node_end = num_nodes();
+  b.elem_end = num_elements();
+  blocks_.push_back(b);
+  return static_cast<int>(blocks_.size()) - 1;
+}
+
+void BlockSolver::finalize() {
+  const int nn = num_nodes(), ne = num_elements();
+  x = x0;
+  v.assign(2 * nn, 0.0);
+  f_int.assign(2 * nn, 0.0);
+  f_ext.assign(2 * nn, 0.0);
+  f_bnd.assign(2 * nn, 0.0);
+  f_con.assign(2 * nn, 0.0);
+  reaction_f.assign(2 * nn, 0.0);
+  if (dof.size() != static_cast<std::size_t>(2 * nn)) {
+    dof.assign(2 * nn, DofKind::free);
+    dof_function.assign(2 * nn, -1);
+  }
+  stress.assign(ne, Stress{});
+  plastic_strain.assign(ne, 0.0);
+  region.assign(ne, YieldRegion::elastic);
+  elem_force.assign(ne, {});
+  // Lumped mass rho S / 3 per element corner (METHOD.md 9).
+  std::fill(mass.begin(), mass.end(), 0.0);
+  for (const Block& b : blocks_)
+    for (int e = b.elem_begin; e < b.elem_end; ++e) {
+      const auto& t = tri[e];
+      double xe[6];
+      gather_corners(x.data(), t.data(), xe);
+      const double m3 = b.material.rho * 0.5 * cst_gradients(xe).twice_area / 3.0;
+      for (int k = 0; k < 3; ++k) mass[t[k]] += m3;
+    }
+  for (int n = 0; n < nn; ++n)
+    if (!(mass[n] > 0)) throw InputError(node_name(n) + " belongs to no element (it has no mass)");
+  // Node-to-element incidences in element order, so the gather sums in a fixed order.
+  node_elem_start_.assign(nn + 1, 0);
+  for (const auto& t : tri)
+    for (int k = 0; k < 3; ++k) ++node_elem_start_[t[k] + 1];
+  for (int n = 0; n < nn; ++n) node_elem_start_[n + 1] += node_elem_start_[n];
+  node_elem_.assign(3 * ne, 0);
+  std::vector<int> fill(node_elem_start_.begin(), node_elem_start_.end() - 1);
+  for (int e = 0; e < ne; ++e)
+    for (int k = 0; k < 3; ++k) node_elem_[fill[tri[e][k]]++] = 3 * e + k;
+  strain0_ = strain_energy();
+  finalized_ = true;
+}
+
+void BlockSolver::fix(int node, int comp) {
+  if (dof.empty()) {
+    dof.assign(2 * num_nodes(), DofKind::free);
+    dof_function.assign(2 * num_nodes(), -1);
+  }
+  dof[2 * node + comp] = DofKind::fixed;
+  dof_function[2 * node + comp] = -1;
+}
+
+int BlockSolver::add_velocity_function(const VelocityFunction& f) {
+  functions_.push_back(f);
+  return static_cast<int>(functions_.size()) - 1;
+}
+
+void BlockSolver::prescribe_velocity(int node, int comp, int function) {
+  if (dof.empty()) {
+    dof.assign(2 * num_nodes(), DofKind::free);
+    dof_function.assign(2 * num_nodes(), -1);
+  }
+  dof[2 * node + comp] = DofKind::velocity;
+  dof_function[2 * node + comp] = function;
+}
+
+void BlockSolver::add_viscous_boundary(int block, const std::vector<int>& nodes) {
+  const Block& b = blocks_.at(block);
+  std::vector<char> in(num_nodes(), 0);
+  for (int n : nodes) in[n] = 1;
+  // Boundary edges are those of exactly one triangle; an edge a->b of a counter-clockwise
+  // triangle has the outward normal (dy, -dx)/L.
+  std::map<std::pair<int, int>, int> count;
+  for (int e = b.elem_begin; e < b.elem_end; ++e)
+    for (int k = 0; k < 3; ++k) {
+      const int a = tri[e][k], c = tri[e][(k + 1) % 3];
+      ++count[{std::min(a, c), std::max(a, c)}];
+    }
+  std::map<int, std::array<double, 2>> area;  // node -> sum of n L / 2
+  for (int e = b.elem_begin; e < b.elem_end; ++e)
+    for (int k = 0; k < 3; ++k) {
+      const int a = tri[e][k], c = tri[e][(k + 1) % 3];
+      if (count[{std::min(a, c), std::max(a, c)}] != 1 || !in[a] || !in[c]) continue;
+      const double dx = x0[2 * c] - x0[2 * a], dy = x0[2 * c + 1] - x0[2 * a + 1];
+      for (int n : {a, c}) {
+        area[n][0] += 0.5 * dy;
+        area[n][1] -= 0.5 * dx;
+      }
+    }
+  const Material& m = b.material;
+  for (const auto& [n, s] : area) {
+    const double len = std::hypot(s[0], s[1]);
+    if (len <= 0) continue;
+    dashpots_.push_back({n, s[0] / len, s[1] / len, len, m.rho * m.p_wave_speed(), m.rho * m.s_wave_speed()});
+  }
+}
+
+std::vector<int> BlockSolver::side_nodes(int block, const std::string& side, double tol) const {
+  const Block& b = blocks_.at(block);
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (int n = b.node_begin; n < b.node_end; ++n)
+    for (int c = 0; c < 2; ++c) {
+      lo[c] = std::min(lo[c], x0[2 * n + c]);
+      hi[c] = std::max(hi[c], x0[2 * n + c]);
+    }
+  int comp;
+  double target;
+  if (side == "left") comp = 0, target = lo[0];
+  else if (side == "right") comp = 0, target = hi[0];
+  else if (side == "bottom") comp = 1, target = lo[1];
+  else if (side == "top") comp = 1, target = hi[1];
+  else throw InputError("unknown side '" + side + "' (use left, right, bottom or top)");
+  std::vector<int> out;
+  for (int n = b.node_begin; n < b.node_end; ++n)
+    if (std::abs(x0[2 * n + comp] - target) <= tol) out.push_back(n);
+  return out;
+}
+
+std::vector<int> BlockSolver::box_nodes(int block, double bx0, double by0, double bx1, double by1) const {
+  const Block& b = blocks_.at(block);
+  std::vector<int> out;
+  for (int n = b.node_begin; n < b.node_end; ++n)
+    if (x0[2 * n] >= bx0 && x0[2 * n] <= bx1 && x0[2 * n + 1] >= by0 && x0[2 * n + 1] <= by1) out.push_back(n);
+  return out;
+}
+
+DtEstimate BlockSolver::stable_dt() const {
+  DtEstimate best;
+  for (const Block& b : blocks_) {
+    const int n = b.elem_end - b.elem_begin;
+    std::vector<double> w2max(num_chunks(n), 0.0);
+    std::vector<int> arg(num_chunks(n), -1);
+#pragma omp parallel for schedule(static)
+    for (int c = 0; c < num_chunks(n); ++c) {
+      const int cb = b.elem_begin + c * kChunk, ce = std::min(b.elem_end, cb + kChunk);
+      for (int e = cb; e < ce; ++e) {
+        const auto& t = tri[e];
+        double xe[6];
+      gather_corners(x.data(), t.data(), xe);
+        const double w2 = cst_omega_max_sq(xe, b.material);
+        if (w2 > w2max[c] || !(w2 == w2)) {
+          w2max[c] = w2;
+          arg[c] = e;
+        }
+      }
+    }
+    for (int c = 0; c < num_chunks(n); ++c) {
+      const double dt = 2.0 / std::sqrt(w2max[c]);
+      if (arg[c] >= 0 && !(dt >= best.dt)) {  // also takes a NaN, so a broken element is named
+        best.dt = dt;
+        best.limited_by = element_name(arg[c]);
+      }
+    }
+  }
+  return best;
+}
+
+void BlockSolver::clear_forces() {
+  // f_int and f_bnd are overwritten each step; contact and external loads accumulate.
+  std::fill(f_con.begin(), f_con.end(), 0.0);
+  std::fill(f_ext.begin(), f_ext.end(), 0.0);
+}
+
+void BlockSolver::internal_forces(const StepInfo& s) {
+  update_elements(s);
+  gather_forces();
+}
+
+void BlockSolver::update_elements(const StepInfo& s) {
+  for (const Block& b : blocks_) {
+    std::array<double, 2> r{};
+    const auto run = [&]<MaterialModel M>() {
+      r = update_element_range<M>(b.elem_begin, b.elem_end, tri.data(), x.data(), v.data(), b.material, s.dt,
+                             stress.data(), plastic_strain.data(), region.data(), elem_force.data());
+    };
+    switch (b.material.model) {
+      case MaterialModel::elastic: run.template operator()<MaterialModel::elastic>(); break;
+      case MaterialModel::mohr_coulomb: run.template operator()<MaterialModel::mohr_coulomb>(); break;
+      case MaterialModel::water: run.template operator()<MaterialModel::water>(); break;
+    }
+    stress_work_ += r[0];
+    if (r[1] > 0) {
+      int e = b.elem_begin;
+      double a2 = 0;
+      for (; e < b.elem_end; ++e) {
+        const auto& t = tri[e];
+        double xe[6];
+      gather_corners(x.data(), t.data(), xe);
+        if (!((a2 = cst_gradients(xe).twice_area) > 0)) break;
+      }
+      std::ostringstream os;
+      os << "step " << s.step << " (t = " << s.t << " s): " << element_name(e)
+         << " inverted (signed area " << 0.5 * a2
+         << " m^2); the run is unstable or the mesh is too distorted";
+      throw InstabilityError(os.str());
+    }
+  }
+}
+
+void BlockSolver::gather_forces() {
+  // Gather: each node sums its elements' corner forces in element order (deterministic, no atomics).
+  const int nn = num_nodes();
+#pragma omp parallel for schedule(static)
+  for (int n = 0; n < nn; ++n) {
+    double fx = 0, fy = 0;
+    for (int k = node_elem_start_[n]; k < node_elem_start_[n + 1]; ++k) {
+      const int e = node_elem_[k] / 3, c = node_elem_[k] % 3;
+      fx += elem_force[e][2 * c];
+      fy += elem_force[e][2 * c + 1];
+    }
+    f_int[2 * n] = fx;
+    f_int[2 * n + 1] = fy;
+  }
+}
+
+void BlockSolver::boundary_forces(const StepInfo&) {
+  if (gravity_[0] != 0 || gravity_[1] != 0) {
+    const int nn = num_nodes();
+#pragma omp parallel for schedule(static)
+    for (int n = 0; n < nn; ++n) {
+      f_ext[2 * n] += mass[n] * gravity_[0];
+      f_ext[2 * n + 1] += mass[n] * gravity_[1];
+    }
+  }
+  // Viscous boundary: traction -rho c_p v_n normal and -rho c_s v_s tangential (METHOD.md 10).
+  for (const Dashpot& d : dashpots_) {
+    const double vx = v[2 * d.node], vy = v[2 * d.node + 1];
+    const double vn = vx * d.nx + vy * d.ny;
+    const double tx = vx - vn * d.nx, ty = vy - vn * d.ny;
+    f_bnd[2 * d.node] = -d.length * (d.rho_cp * vn * d.nx + d.rho_cs * tx);
+    f_bnd[2 * d.node + 1] = -d.length * (d.rho_cp * vn * d.ny + d.rho_cs * ty);
+  }
+}
+
+void BlockSolver::integrate(const StepInfo& s) {
+  const int nn = num_nodes();
+  const double dt = s.dt, t_half = s.t + 0.5 * dt, alpha = alpha_;
+  // Sums: kinetic, external work, damping, boundary, contact, first bad dof (as a marker).
+  const auto sums = chunked_reduce<6>(2 * nn, [&](int b, int e, std::array<double, 6>& acc) {
+    for (int i = b; i < e; ++i) {
+      const int n = i / 2;
+      const double m = mass[n], vo = v[i];
+      const double f = f_int[i] + f_ext[i] + f_bnd[i] + f_con[i];
+      double vn, fd = 0;
+      switch (dof[i]) {
+        case DofKind::free:
+          // Local (non-viscous) damping F_d = -alpha |F| sign(v) (METHOD.md 1).
+          if (alpha > 0 && vo != 0) fd = -alpha * std::abs(f) * (vo > 0 ? 1.0 : -1.0);
+          vn = vo + dt * (f + fd) / m;
+          reaction_f[i] = 0;
+          break;
+        case DofKind::fixed:
+          vn = 0;
+          reaction_f[i] = m * (vn - vo) / dt - f;
+          break;
+        default:
+          vn = functions_[dof_function[i]](t_half);
+          reaction_f[i] = m * (vn - vo) / dt - f;
+          break;
+      }
+      const double vbar_dt = 0.5 * (vo + vn) * dt;
+      acc[1] += (f_ext[i] + reaction_f[i]) * vbar_dt;
+      acc[2] -= fd * vbar_dt;
+      acc[3] -= f_bnd[i] * vbar_dt;
+      acc[4] -= f_con[i] * vbar_dt;
+      acc[0] += 0.5 * m * vn * vn;
+      v[i] = vn;
+      x[i] += dt * vn;
+      if (!std::isfinite(vn) || !std::isfinite(x[i])) acc[5] += 1;
+    }
+  });
+  if (sums[5] > 0) {
+    for (int i = 0; i < 2 * nn; ++i)
+      if (!std::isfinite(v[i]) || !std::isfinite(x[i])) {
+        std::ostringstream os;
+        os << "step " << s.step << " (t = " << s.t << " s): " << node_name(i / 2) << " has a non-finite "
+           << (std::isfinite(v[i]) ? "position" : "velocity") << " (" << (i % 2 ? "y" : "x")
+           << " component; force " << f_int[i] + f_ext[i] + f_bnd[i] + f_con[i] << " N)";
+        throw InstabilityError(os.str());
+      }
+  }
+  kinetic_ = sums[0];
+  external_ += sums[1];
+  damping_ += sums[2];
+  boundary_ += sums[3];
+  contact_ += sums[4];
+  step_ = s.step + 1;
+}
+
+double BlockSolver::strain_energy() const {
+  double u = 0;
+  for (const Block& b : blocks_)
+    for (int e = b.elem_begin; e < b.elem_end; ++e) {
+      const auto& t = tri[e];
+      double xe[6];
+      gather_corners(x.data(), t.data(), xe);
+      u += 0.5 * cst_gradients(xe).twice_area * strain_energy_density(stress[e], b.material);
+    }
+  return u;
+}
+
+void BlockSolver::add_energy(EnergyLedger& l) const {
+  const double u = strain_energy();
+  l.kinetic += kinetic_;
+  l.strain += u;
+  l.stress_work += stress_work_;
+  l.plastic += stress_work_ - (u - strain0_);
+  l.damping += damping_;
+  l.boundary += boundary_;
+  l.contact += contact_;
+  l.external_work += external_;
+}
+
+ForceBalance BlockSolver::force_balance() const {
+  ForceBalance fb;
+  const int nn = num_nodes();
+  double sum = 0;
+  for (int n = 0; n < nn; ++n) {
+    double applied = 0;
+    for (int c = 0; c < 2; ++c) {
+      const int i = 2 * n + c;
+      const double f = f_int[i] + f_ext[i] + f_bnd[i] + f_con[i];
+      if (dof[i] == DofKind::free) fb.max_unbalanced = std::max(fb.max_unbalanced, std::abs(f));
+      applied += std::abs(f_int[i]) + std::abs(f_ext[i]);
+    }
+    sum += 0.5 * applied;
+  }
+  fb.mean_applied = nn > 0 ? sum / nn : 0;
+  return fb;
+}
+
+Stress BlockSolver::nodal_stress(int node) const {
+  Stress s;
+  double w = 0;
+  for (int k = node_elem_start_[node]; k < node_elem_start_[node + 1]; ++k) {
+    const int e = node_elem_[k] / 3;
+    const auto& t = tri[e];
+    double xe[6];
+      gather_corners(x.data(), t.data(), xe);
+    const double a = cst_gradients(xe).twice_area;
+    s.xx += a * stress[e].xx;
+    s.yy += a * stress[e].yy;
+    s.xy += a * stress[e].xy;
+    s.zz += a * stress[e].zz;
+    w += a;
+  }
+  if (w > 0) s = {s.xx / w, s.yy / w, s.xy / w, s.zz / w};
+  return s;
+}
+
+double BlockSolver::nodal_plastic_strain(int node) const {
+  double g = 0;
+  const int k0 = node_elem_start_[node], k1 = node_elem_start_[node + 1];
+  for (int k = k0; k < k1; ++k) g += plastic_strain[node_elem_[k] / 3];
+  return k1 > k0 ? g / (k1 - k0) : 0.0;
+}
+
+std::array<double, 2> BlockSolver::reaction(const std::vector<int>& nodes) const {
+  std::array<double, 2> r{0, 0};
+  for (int n : nodes)
+    for (int c = 0; c < 2; ++c)
+      if (dof[2 * n + c] != DofKind::free) r[c] += reaction_f[2 * n + c];
+  return r;
+}
+
+int BlockSolver::block_of_element(int e) const {
+  for (std::size_t b = 0; b < blocks_.size(); ++b)
+    if (e < blocks_[b].elem_end) return static_cast<int>(b);
+  return -1;
+}
+
+int BlockSolver::block_of_node(int n) const {
+  for (std::size_t b = 0; b < blocks_.size(); ++b)
+    if (n < blocks_[b].node_end) return static_cast<int>(b);
+  return -1;
+}
+
+std::string BlockSolver::element_name(int e) const {
+  const Block& b = blocks_.at(block_of_element(e));
+  return "block '" + b.name + "' element " + std::to_string(e - b.elem_begin);
+}
+
+std::string BlockSolver::node_name(int n) const {
+  const Block& b = blocks_.at(block_of_node(n));
+  return "block '" + b.name + "' node " + std::to_string(n - b.node_begin);
+}
+
+}  // namespace cdem

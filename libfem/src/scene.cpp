@@ -1,0 +1,223 @@
+#include "cdem/fem/scene.hpp"
+
+#include "cdem/fem/errors.hpp"
+
+namespace cdem {
+
+const std::vector<std::string>& point_quantities() {
+  static const std::vector<std::string> q = {"ux", "uy", "vx", "vy", "sxx", "syy", "sxy", "szz", "p", "gamma_p"};
+  return q;
+}
+
+Material parse_material(Params& p, const std::string& name) {
+  Material m;
+  m.name = name;
+  const std::string model = p.choice("model", "elastic", {"elastic", "mohr_coulomb", "water"});
+  m.rho = p.number("rho", Range::positive());
+  if (model == "water") {
+    m.model = MaterialModel::water;
+    m.K = p.number("K", Range::positive());
+    m.G = 0;
+    m.T = p.number("T", 0.0, Range::non_negative());
+  } else {
+    m.model = model == "elastic" ? MaterialModel::elastic : MaterialModel::mohr_coulomb;
+    const double E = p.number("E", Range::positive());
+    const double nu = p.number("nu", Range::open(-1.0, 0.5));
+    m.K = bulk_modulus(E, nu);
+    m.G = shear_modulus(E, nu);
+    if (m.model == MaterialModel::mohr_coulomb) {
+      m.C = p.number("C", Range::non_negative());
+      m.T = p.number("T", Range::non_negative());
+      m.phi_deg = p.number("phi", Range::half_open(0.0, 90.0));
+      m.psi_deg = p.number("psi", 0.0, Range::closed(0.0, m.phi_deg));
+    }
+  }
+  p.finish();
+  m.finalize();
+  return m;
+}
+
+namespace {
+
+MeshSpec parse_mesh(Params p) {
+  MeshSpec m;
+  if (p.has("file")) {
+    m.file = p.text("file");
+  } else {
+    Params r = p.object("rectangle");
+    const auto o = r.numbers("origin", {0.0, 0.0});
+    const auto s = r.numbers("size", 2, Range::positive());
+    const auto c = r.numbers("cells", 2, Range::closed(1, 1e6));
+    if (o.size() != 2) r.fail("origin", "must hold 2 numbers");
+    const std::string pat = r.choice("pattern", "alternating", {"regular", "alternating", "cross"});
+    m.origin[0] = o[0], m.origin[1] = o[1];
+    m.size[0] = s[0], m.size[1] = s[1];
+    m.cells[0] = static_cast<int>(c[0]), m.cells[1] = static_cast<int>(c[1]);
+    if (m.cells[0] != c[0] || m.cells[1] != c[1]) r.fail("cells", "must be whole numbers");
+    m.pattern = pat == "regular" ? MeshPattern::regular : pat == "cross" ? MeshPattern::cross : MeshPattern::alternating;
+    r.finish();
+  }
+  p.finish();
+  return m;
+}
+
+Selection parse_selection(Params& p, const Scene& s) {
+  Selection w;
+  w.block = p.text("block");
+  bool found = false;
+  for (const auto& b : s.blocks) found = found || b.name == w.block;
+  if (!found) p.fail("block", "names no block of the scene: '" + w.block + "'");
+  if (p.has("box")) {
+    const auto b = p.numbers("box", 4);
+    for (int k = 0; k < 4; ++k) w.box[k] = b[k];
+  } else {
+    if (!p.has("side")) p.fail("side", "is required: a selection needs 'side' or 'box'");
+    w.side = p.choice("side", "", {"left", "right", "bottom", "top"});
+  }
+  w.tol = p.number("tol", 1e-9, Range::non_negative());
+  return w;
+}
+
+VelocityFunction parse_velocity(Params p) {
+  VelocityFunction f;
+  const std::string type = p.choice("type", "constant", {"constant", "sine_pulse", "table"});
+  if (type == "constant") {
+    f.kind = VelocityFunction::Kind::constant;
+    f.value = p.number("value");
+  } else if (type == "sine_pulse") {
+    f.kind = VelocityFunction::Kind::sine_pulse;
+    f.amplitude = p.number("amplitude");
+    f.period = p.number("period", Range::positive());
+    f.duration = p.number("duration", Range::non_negative());
+  } else {
+    f.kind = VelocityFunction::Kind::table;
+    f.t = p.numbers("t", std::vector<double>{});
+    f.v = p.numbers("v", std::vector<double>{});
+    if (f.t.empty() || f.t.size() != f.v.size()) p.fail("t", "and 'v' must be non-empty arrays of equal length");
+    for (std::size_t i = 1; i < f.t.size(); ++i)
+      if (!(f.t[i] > f.t[i - 1])) p.fail("t", "must increase strictly");
+  }
+  p.finish();
+  return f;
+}
+
+}  // namespace
+
+Scene parse_scene(const nlohmann::json& j, const std::string& file) {
+  Scene s;
+  s.file = file;
+  Params root = Params::root(j, file, &s.resolved);
+  s.name = root.text("name");
+
+  Params mats = root.object("materials");
+  for (const auto& name : mats.keys()) {
+    Params mp = mats.named(name);
+    s.materials[name] = parse_material(mp, name);
+  }
+  mats.finish();
+  if (s.materials.empty()) root.fail("materials", "must define at least one material");
+
+  for (Params b : root.objects("blocks")) {
+    BlockSpec bs;
+    bs.name = b.text("name");
+    bs.material = b.text("material");
+    if (!s.materials.count(bs.material)) b.fail("material", "names no material of the scene: '" + bs.material + "'");
+    for (const auto& o : s.blocks)
+      if (o.name == bs.name) b.fail("name", "repeats the block name '" + bs.name + "'");
+    bs.mesh = parse_mesh(b.object("mesh"));
+    b.finish();
+    s.blocks.push_back(bs);
+  }
+
+  for (Params b : root.objects("boundaries")) {
+    BoundarySpec bc;
+    bc.where = parse_selection(b, s);
+    for (const auto& c : b.texts("fix", {})) {
+      if (c == "x") bc.fix[0] = true;
+      else if (c == "y") bc.fix[1] = true;
+      else b.fail("fix", "entries must be \"x\" or \"y\", got \"" + c + "\"");
+    }
+    if (auto vel = b.optional_object("velocity")) {
+      for (int c = 0; c < 2; ++c) {
+        const std::string comp = c == 0 ? "x" : "y";
+        if (auto f = vel->optional_object(comp)) {
+          if (bc.fix[c]) vel->fail(comp, "is also fixed; a component is either fixed or driven");
+          bc.velocity[c] = parse_velocity(*f);
+        }
+      }
+      vel->finish();
+    }
+    bc.viscous = b.flag("viscous", false);
+    b.finish();
+    s.boundaries.push_back(bc);
+  }
+
+  const auto g = root.numbers("gravity", {0.0, 0.0});
+  if (g.size() != 2) root.fail("gravity", "must hold 2 numbers");
+  s.gravity[0] = g[0], s.gravity[1] = g[1];
+
+  if (auto d = root.optional_object("damping")) {
+    s.local_damping = d->number("local", 0.0, Range::half_open(0.0, 1.0));
+    d->finish();
+  } else {
+    s.resolved["damping"] = {{"local", 0.0}};
+  }
+
+  Params t = root.object("time");
+  s.time.t_end = t.number("t_end", Range::positive());
+  s.time.safety = t.number("safety", 0.8, Range{0.0, 1.0, true, false});
+  s.time.max_steps = t.integer("max_steps", -1, Range::closed(-1, 2e9));
+  s.time.equilibrium_ratio = t.number("equilibrium_ratio", 0.0, Range::half_open(0.0, 1.0));
+  s.time.equilibrium_every = t.integer("equilibrium_every", 100, Range::closed(1, 1e9));
+  s.time.dt_every = t.integer("dt_every", 1, Range::closed(1, 1e9));
+  s.time.dt_collapse_ratio = t.number("dt_collapse_ratio", 1e-3, Range::open(0.0, 1.0));
+  s.quick_t_end = t.number("quick_t_end", s.time.t_end, Range::positive());
+  t.finish();
+
+  if (auto m = root.optional_object("monitors")) {
+    s.monitor_samples = m->integer("samples", 2000, Range::closed(1, 1e8));
+    for (Params p : m->objects("points")) {
+      PointMonitorSpec pm;
+      pm.name = p.text("name");
+      const auto at = p.numbers("at", 2);
+      pm.at[0] = at[0], pm.at[1] = at[1];
+      pm.quantities = p.texts("quantities", point_quantities());
+      for (const auto& q : pm.quantities) {
+        bool ok = false;
+        for (const auto& k : point_quantities()) ok = ok || k == q;
+        if (!ok) p.fail("quantities", "has an unknown quantity '" + q + "'");
+      }
+      p.finish();
+      s.points.push_back(pm);
+    }
+    for (Params p : m->objects("reactions")) {
+      ReactionMonitorSpec r;
+      r.name = p.text("name");
+      r.where = parse_selection(p, s);
+      p.finish();
+      s.reactions.push_back(r);
+    }
+    if (auto p = m->optional_object("profile")) {
+      s.profile.enabled = true;
+      s.profile.x = p->number("x");
+      const auto y = p->numbers("y", 2);
+      s.profile.y0 = y[0], s.profile.y1 = y[1];
+      s.profile.n = p->integer("n", 41, Range::closed(2, 1e6));
+      p->finish();
+    }
+    m->finish();
+  }
+  if (auto o = root.optional_object("output")) {
+    s.frames = o->integer("frames", 20, Range::closed(0, 1e6));
+    o->finish();
+  } else {
+    s.resolved["output"] = {{"frames", s.frames}};
+  }
+  root.finish();
+  if (s.blocks.empty()) throw InputError(file + ": the scene has no blocks");
+  return s;
+}
+
+Scene load_scene(const std::string& path) { return parse_scene(read_json_file(path), path); }
+
+}  // namespace cdem

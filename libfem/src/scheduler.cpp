@@ -1,0 +1,116 @@
+#include "cdem/fem/scheduler.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "cdem/fem/errors.hpp"
+
+namespace cdem {
+
+DtEstimate Scheduler::stable_dt() const {
+  DtEstimate best;
+  for (const Solver* s : solvers_) {
+    const DtEstimate e = s->stable_dt();
+    if (!(e.dt >= best.dt)) best = e;  // a NaN estimate wins, so the guard below names it
+  }
+  return best;
+}
+
+EnergyLedger Scheduler::ledger() const {
+  EnergyLedger l;
+  for (const Solver* s : solvers_) s->add_energy(l);
+  // Kinetic energy at the half step and the works pair exactly under central differences, so the
+  // balance measures the mismatch between force work and stress work (the integration error).
+  const double total = l.kinetic + l.stress_work + l.damping + l.boundary + l.contact - l.external_work;
+  if (!have_initial_) {
+    initial_energy_ = total;
+    have_initial_ = true;
+  }
+  const double scale = std::abs(l.external_work) + l.kinetic + std::abs(l.strain) + std::abs(l.plastic) +
+                       std::abs(l.damping) + std::abs(l.boundary) + std::abs(l.contact);
+  energy_scale_ = std::max(energy_scale_, scale);
+  l.balance_error = energy_scale_ > 0 ? std::abs(total - initial_energy_) / energy_scale_ : 0.0;
+  return l;
+}
+
+RunResult Scheduler::run(const RunControl& c) {
+  auto phase = [this](const char* name) {
+    if (trace_) trace_->push_back(name);
+  };
+  RunResult r;
+  have_initial_ = false;
+  energy_scale_ = 0;
+  ledger();  // records the initial energy
+  phase("stable_dt");
+  DtEstimate est = stable_dt();
+  if (!(est.dt > 0) || !std::isfinite(est.dt))
+    throw InstabilityError("before the first step: no finite stable time step (limited by " + est.limited_by + ")");
+  const double dt0 = c.safety * est.dt;
+  double dt = dt0;
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_print = wall0;
+  StepInfo s;
+  while (s.t < c.t_end * (1 - 1e-12) && (c.max_steps < 0 || s.step < c.max_steps)) {
+    s.dt = std::min(dt, c.t_end - s.t);
+    phase("update_topology");
+    for (Solver* v : solvers_) v->update_topology(s);
+    phase("clear_forces");
+    for (Solver* v : solvers_) v->clear_forces();
+    phase("internal_forces");
+    for (Solver* v : solvers_) v->internal_forces(s);
+    phase("contact_forces");
+    for (Solver* v : solvers_) v->contact_forces(s);
+    phase("boundary_forces");
+    for (Solver* v : solvers_) v->boundary_forces(s);
+    phase("integrate");
+    for (Solver* v : solvers_) v->integrate(s);
+    StepInfo done = s;
+    done.t = s.t + s.dt;
+    r.steps = s.step + 1;
+    r.t = done.t;
+    r.dt = dt;  // the step in force (the last one may be cut short to land on t_end)
+    r.dt_limited_by = est.limited_by;
+    if (c.equilibrium_ratio > 0 && r.steps % c.equilibrium_every == 0) {
+      double mx = 0, mean = 0;
+      for (const Solver* v : solvers_) {
+        const ForceBalance fb = v->force_balance();
+        mx = std::max(mx, fb.max_unbalanced);
+        mean += fb.mean_applied;
+      }
+      r.equilibrium_ratio = mean > 0 ? mx / mean : 0.0;
+      r.reached_equilibrium = r.equilibrium_ratio < c.equilibrium_ratio;
+    }
+    phase("observers");
+    for (auto& o : observers_) o(done, r);
+    if (r.reached_equilibrium) break;
+    s.step = r.steps;
+    s.t = done.t;
+    if (s.step % c.dt_every == 0) {
+      phase("stable_dt");
+      est = stable_dt();
+      dt = c.safety * est.dt;
+      if (!(dt >= c.dt_collapse_ratio * dt0)) {
+        std::ostringstream os;
+        os << "step " << s.step << " (t = " << s.t << " s): the time step collapsed to " << dt << " s, below "
+           << c.dt_collapse_ratio << " x the first step " << dt0 << " s; limited by " << est.limited_by;
+        throw InstabilityError(os.str());
+      }
+    }
+    if (c.progress) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_print > std::chrono::seconds(1)) {
+        last_print = now;
+        const double wall = std::chrono::duration<double>(now - wall0).count();
+        const double eta = wall * (c.t_end - s.t) / std::max(s.t, 1e-300);
+        std::fprintf(stderr, "\r  step %ld  t = %.4g s  (%.0f steps/s, %.0f s to go)   ", s.step, s.t,
+                     s.step / wall, eta);
+      }
+    }
+  }
+  if (c.progress) std::fprintf(stderr, "\n");
+  return r;
+}
+
+}  // namespace cdem
