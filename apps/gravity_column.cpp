@@ -61,6 +61,8 @@ int main(int argc, char** argv) {
     run.error("sigma_yy_rel_l2", rel_l2(syy, syy_cf));
     run.error("uy_rel_l2", rel_l2(uy, uy_cf));
     run.error("uy_rel_l2_ref", rel_l2(uy, uy_ref));
+    // How far the closed form itself is from the fine reference: the base restraint's share.
+    run.value("closed_form_vs_ref_uy_rel_l2", rel_l2(uy_cf, uy_ref));
     run.value("uy_top_mm", 1e3 * uy.back());
     run.value("uy_top_ref_mm", 1e3 * uy_ref.back());
     run.value("uy_top_closed_mm", 1e3 * uy_cf.back());

@@ -1,6 +1,6 @@
 // Case B of CASES.md: uniaxial compression of a 0.1 m x 0.2 m Mohr-Coulomb rock sample. The bottom
 // is fixed; the top is fixed horizontally and driven down slowly; local damping keeps it
-// quasi-static. Reports the mean axial stress (top reaction / width, compression positive)
+// quasi-static; the top's velocity ramps up over 2 ms so the start sends no shock. Reports the mean axial stress (top reaction / width, compression positive)
 // against the axial strain, its peak, and for reference the plane-strain elastic slope
 // E / (1 - nu^2) and the Mohr-Coulomb uniaxial strength 2 C cos(phi) / (1 - sin(phi)) of a sample
 // with free ends.
@@ -29,10 +29,14 @@ int main(int argc, char** argv) {
     double width = bs.mesh.size[0], height = bs.mesh.size[1];
     if (bs.mesh.pattern == MeshPattern::cross) height = bs.mesh.cells[1] * width / bs.mesh.cells[0] * std::sqrt(3.0) / 2;
     double peak = 0, peak_strain = 0, slope = 0;
-    for (std::size_t i = 0; i < ry.size(); ++i) {
-      const double stress = -ry[i] / width, strain = -uy[i] / height;
-      if (stress > peak) peak = stress, peak_strain = strain;
-    }
+    for (double r : ry) peak = std::max(peak, -r / width);
+    // A perfectly plastic sample has a plateau, not a peak: report the strain at which the stress
+    // first reaches 99.5% of its maximum, which a plateau's noise does not move.
+    for (std::size_t i = 0; i < ry.size(); ++i)
+      if (-ry[i] / width >= 0.995 * peak) {
+        peak_strain = -uy[i] / height;
+        break;
+      }
     // Elastic slope from the first quarter of the peak stress.
     for (std::size_t i = 0; i < ry.size(); ++i) {
       const double stress = -ry[i] / width, strain = -uy[i] / height;

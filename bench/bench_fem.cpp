@@ -49,7 +49,20 @@ BENCHMARK(BM_ElementUpdate)
     ->Args({0, 1})->Args({0, 2})->Args({1, 1})->Args({1, 2})
     ->UseRealTime();
 
+void BM_StableDt(benchmark::State& st) {
+  set_threads(static_cast<int>(st.range(0)));
+  BlockSolver b;
+  build(b, MaterialModel::elastic);
+  for (auto _ : st) benchmark::DoNotOptimize(b.stable_dt());
+  st.counters["elements_per_s"] =
+      benchmark::Counter(static_cast<double>(b.num_elements()) * st.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_StableDt)->ArgNames({"threads"})->Arg(1)->Arg(2)->UseRealTime();
+
+// Whole steps through the scheduler (all eight phases), 50 steps per iteration so that the
+// run's set-up (initial ledger, first dt) is amortised.
 void BM_Step(benchmark::State& st) {
+  constexpr int steps = 50;
   set_threads(static_cast<int>(st.range(0)));
   BlockSolver b;
   build(b, MaterialModel::elastic);
@@ -57,10 +70,10 @@ void BM_Step(benchmark::State& st) {
   sch.add(&b);
   RunControl rc;
   rc.t_end = 1e9;
-  rc.max_steps = 1;
+  rc.max_steps = steps;
   for (auto _ : st) sch.run(rc);
-  st.counters["element_steps_per_s"] =
-      benchmark::Counter(static_cast<double>(b.num_elements()) * st.iterations(), benchmark::Counter::kIsRate);
+  st.counters["element_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(b.num_elements()) * steps * st.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Step)->ArgNames({"threads"})->Arg(1)->Arg(2)->UseRealTime();
 

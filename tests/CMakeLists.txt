@@ -6,3 +6,6 @@ target_link_libraries(cdem_tests PRIVATE cdem_case Eigen3::Eigen ${VTK_LIBRARIES
 target_compile_definitions(cdem_tests PRIVATE CDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vtk_module_autoinit(TARGETS cdem_tests MODULES ${VTK_LIBRARIES})
 gtest_discover_tests(cdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The case tests run the case executables, as a user would, and read their summary.json.
+add_dependencies(cdem_tests cdem_run gravity_column wave_bar uniaxial_compression)
+target_compile_definitions(cdem_tests PRIVATE CDEM_APPS_DIR="$<TARGET_FILE_DIR:wave_bar>")

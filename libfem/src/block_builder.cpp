@@ -30,18 +30,27 @@ TriMesh build_mesh(const MeshSpec& m, int level, const std::string& scene_file) 
 
 void build_blocks(const Scene& s, int level, BlockSolver& b) {
   for (const auto& bs : s.blocks) b.add_block(bs.name, build_mesh(bs.mesh, level, s.file), s.materials.at(bs.material));
+  // Which boundary drives each dof, so that two boundaries that disagree on one (fixed by one,
+  // driven by another, or driven by two) are an error rather than the later silently winning.
+  std::vector<int> owner(2 * b.num_nodes(), -1);
   for (std::size_t i = 0; i < s.boundaries.size(); ++i) {
     const BoundarySpec& bc = s.boundaries[i];
+    const std::string key = "boundaries[" + std::to_string(i) + "]";
     const std::vector<int> nodes = select_nodes(b, bc.where);
-    if (nodes.empty())
-      throw InputError(s.file + ": key 'boundaries[" + std::to_string(i) + "]' selects no node of block '" +
-                       bc.where.block + "'");
+    if (nodes.empty()) throw InputError(s.file + ": key '" + key + "' selects no node of block '" + bc.where.block + "'");
     for (int c = 0; c < 2; ++c) {
-      if (bc.fix[c])
-        for (int n : nodes) b.fix(n, c);
-      if (bc.velocity[c]) {
-        const int f = b.add_velocity_function(*bc.velocity[c]);
-        for (int n : nodes) b.prescribe_velocity(n, c, f);
+      if (!bc.fix[c] && !bc.velocity[c]) continue;
+      const int f = bc.velocity[c] ? b.add_velocity_function(*bc.velocity[c]) : -1;
+      for (int n : nodes) {
+        const int d = 2 * n + c, o = owner[d];
+        const bool both_fix = o >= 0 && bc.fix[c] && s.boundaries[o].fix[c];
+        if (o >= 0 && !both_fix)
+          throw InputError(s.file + ": key '" + key + "' " + (bc.fix[c] ? "fixes" : "drives") + " the " +
+                           (c ? "y" : "x") + " component of " + b.node_name(n) + ", which 'boundaries[" +
+                           std::to_string(o) + "]' already " + (s.boundaries[o].fix[c] ? "fixes" : "drives"));
+        owner[d] = static_cast<int>(i);
+        if (bc.fix[c]) b.fix(n, c);
+        else b.prescribe_velocity(n, c, f);
       }
     }
     if (bc.viscous) b.add_viscous_boundary(block_index(b, bc.where.block), nodes);

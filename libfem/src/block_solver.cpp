@@ -104,7 +104,9 @@ void BlockSolver::finalize() {
   std::vector<int> fill(node_elem_start_.begin(), node_elem_start_.end() - 1);
   for (int e = 0; e < ne; ++e)
     for (int k = 0; k < 3; ++k) node_elem_[fill[tri[e][k]]++] = 3 * e + k;
-  strain0_ = strain_energy();
+  stress_work_.assign(blocks_.size(), 0.0);
+  strain0_.clear();
+  for (const Block& b : blocks_) strain0_.push_back(strain_energy(b));
   finalized_ = true;
 }
 
@@ -245,7 +247,7 @@ void BlockSolver::update_elements(const StepInfo& s) {
       case MaterialModel::mohr_coulomb: run.template operator()<MaterialModel::mohr_coulomb>(); break;
       case MaterialModel::water: run.template operator()<MaterialModel::water>(); break;
     }
-    stress_work_ += r[0];
+    stress_work_[&b - blocks_.data()] += r[0];
     if (r[1] > 0) {
       int e = b.elem_begin;
       double a2 = 0;
@@ -302,8 +304,8 @@ void BlockSolver::boundary_forces(const StepInfo&) {
 void BlockSolver::integrate(const StepInfo& s) {
   const int nn = num_nodes();
   const double dt = s.dt, t_half = s.t + 0.5 * dt, alpha = alpha_;
-  // Sums: kinetic, external work, damping, boundary, contact, first bad dof (as a marker).
-  const auto sums = chunked_reduce<6>(2 * nn, [&](int b, int e, std::array<double, 6>& acc) {
+  // Sums: external work, damping, boundary, contact, count of non-finite dofs.
+  const auto sums = chunked_reduce<5>(2 * nn, [&](int b, int e, std::array<double, 5>& acc) {
     for (int i = b; i < e; ++i) {
       const int n = i / 2;
       const double m = mass[n], vo = v[i];
@@ -326,17 +328,16 @@ void BlockSolver::integrate(const StepInfo& s) {
           break;
       }
       const double vbar_dt = 0.5 * (vo + vn) * dt;
-      acc[1] += (f_ext[i] + reaction_f[i]) * vbar_dt;
-      acc[2] -= fd * vbar_dt;
-      acc[3] -= f_bnd[i] * vbar_dt;
-      acc[4] -= f_con[i] * vbar_dt;
-      acc[0] += 0.5 * m * vn * vn;
+      acc[0] += (f_ext[i] + reaction_f[i]) * vbar_dt;
+      acc[1] -= fd * vbar_dt;
+      acc[2] -= f_bnd[i] * vbar_dt;
+      acc[3] -= f_con[i] * vbar_dt;
       v[i] = vn;
       x[i] += dt * vn;
-      if (!std::isfinite(vn) || !std::isfinite(x[i])) acc[5] += 1;
+      if (!std::isfinite(vn) || !std::isfinite(x[i])) acc[4] += 1;
     }
   });
-  if (sums[5] > 0) {
+  if (sums[4] > 0) {
     for (int i = 0; i < 2 * nn; ++i)
       if (!std::isfinite(v[i]) || !std::isfinite(x[i])) {
         std::ostringstream os;
@@ -346,32 +347,41 @@ void BlockSolver::integrate(const StepInfo& s) {
         throw InstabilityError(os.str());
       }
   }
-  kinetic_ = sums[0];
-  external_ += sums[1];
-  damping_ += sums[2];
-  boundary_ += sums[3];
-  contact_ += sums[4];
-  step_ = s.step + 1;
+  external_ += sums[0];
+  damping_ += sums[1];
+  boundary_ += sums[2];
+  contact_ += sums[3];
+}
+
+double BlockSolver::strain_energy(const Block& b) const {
+  double u = 0;
+  for (int e = b.elem_begin; e < b.elem_end; ++e) {
+    double xe[6];
+    gather_corners(x.data(), tri[e].data(), xe);
+    u += 0.5 * cst_gradients(xe).twice_area * strain_energy_density(stress[e], b.material);
+  }
+  return u;
 }
 
 double BlockSolver::strain_energy() const {
   double u = 0;
-  for (const Block& b : blocks_)
-    for (int e = b.elem_begin; e < b.elem_end; ++e) {
-      const auto& t = tri[e];
-      double xe[6];
-      gather_corners(x.data(), t.data(), xe);
-      u += 0.5 * cst_gradients(xe).twice_area * strain_energy_density(stress[e], b.material);
-    }
+  for (const Block& b : blocks_) u += strain_energy(b);
   return u;
 }
 
+double BlockSolver::kinetic_energy() const {
+  double k = 0;
+  for (int n = 0; n < num_nodes(); ++n) k += 0.5 * mass[n] * (v[2 * n] * v[2 * n] + v[2 * n + 1] * v[2 * n + 1]);
+  return k;
+}
+
 void BlockSolver::add_energy(EnergyLedger& l) const {
-  const double u = strain_energy();
-  l.kinetic += kinetic_;
-  l.strain += u;
-  l.stress_work += stress_work_;
-  l.plastic += stress_work_ - (u - strain0_);
+  l.kinetic += kinetic_energy();
+  for (std::size_t i = 0; i < blocks_.size(); ++i) {
+    const double u = strain_energy(blocks_[i]);
+    l.strain += u;
+    if (blocks_[i].material.model != MaterialModel::elastic) l.plastic += stress_work_[i] - (u - strain0_[i]);
+  }
   l.damping += damping_;
   l.boundary += boundary_;
   l.contact += contact_;

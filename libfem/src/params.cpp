@@ -76,13 +76,16 @@ double Params::number(const std::string& key, Range r) {
 
 int Params::integer(const std::string& key, int def, Range r) {
   const nlohmann::json* v = get(key);
-  long long x = def;
+  double x = def;
   if (v) {
     if (!v->is_number_integer()) fail(key, "must be an integer, got " + type_name(*v) + " " + v->dump());
-    x = v->get<long long>();
+    // Check the range on the value as written (as a double, exact far beyond any valid count)
+    // before converting, so a huge unsigned value cannot wrap into range.
+    x = v->get<double>();
   }
-  if (!r.contains(static_cast<double>(x))) fail(key, "must be " + r.str() + ", got " + std::to_string(x));
-  (*out_)[key] = x;
+  if (!r.contains(x) || std::abs(x) > 2e9)
+    fail(key, "must be " + r.str() + ", got " + (v ? v->dump() : std::to_string(def)));
+  (*out_)[key] = static_cast<long long>(x);
   return static_cast<int>(x);
 }
 

@@ -1,5 +1,7 @@
 #include "cdem/fem/scene.hpp"
 
+#include <cmath>
+
 #include "cdem/fem/errors.hpp"
 
 namespace cdem {
@@ -54,6 +56,13 @@ MeshSpec parse_mesh(Params p) {
     m.size[0] = s[0], m.size[1] = s[1];
     m.cells[0] = static_cast<int>(c[0]), m.cells[1] = static_cast<int>(c[1]);
     if (m.cells[0] != c[0] || m.cells[1] != c[1]) r.fail("cells", "must be whole numbers");
+    if (m.pattern == MeshPattern::cross) {
+      // Staggered rows are sqrt(3)/2 of the spacing apart: the height follows from the cells.
+      const double s = m.size[0] / m.cells[0], h = m.cells[1] * s * std::sqrt(3.0) / 2;
+      if (std::abs(h - m.size[1]) > 0.5 * s)
+        r.fail("cells", "gives a cross lattice " + std::to_string(h) + " high, but size[1] is " +
+                            std::to_string(m.size[1]) + " (rows are sqrt(3)/2 x " + std::to_string(s) + " apart)");
+    }
     m.pattern = pat == "regular" ? MeshPattern::regular : pat == "cross" ? MeshPattern::cross : MeshPattern::alternating;
     r.finish();
   }
@@ -169,7 +178,7 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
   s.time.max_steps = t.integer("max_steps", -1, Range::closed(-1, 2e9));
   s.time.equilibrium_ratio = t.number("equilibrium_ratio", 0.0, Range::half_open(0.0, 1.0));
   s.time.equilibrium_every = t.integer("equilibrium_every", 100, Range::closed(1, 1e9));
-  s.time.dt_every = t.integer("dt_every", 1, Range::closed(1, 1e9));
+  s.time.dt_every = t.integer("dt_every", 10, Range::closed(1, 1e9));
   s.time.dt_collapse_ratio = t.number("dt_collapse_ratio", 1e-3, Range::open(0.0, 1.0));
   s.quick_t_end = t.number("quick_t_end", s.time.t_end, Range::positive());
   t.finish();

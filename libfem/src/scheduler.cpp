@@ -21,9 +21,8 @@ DtEstimate Scheduler::stable_dt() const {
 EnergyLedger Scheduler::ledger() const {
   EnergyLedger l;
   for (const Solver* s : solvers_) s->add_energy(l);
-  // Kinetic energy at the half step and the works pair exactly under central differences, so the
-  // balance measures the mismatch between force work and stress work (the integration error).
-  const double total = l.kinetic + l.stress_work + l.damping + l.boundary + l.contact - l.external_work;
+  // See energy.hpp: what the balance measures.
+  const double total = l.kinetic + l.strain + l.plastic + l.damping + l.boundary + l.contact - l.external_work;
   if (!have_initial_) {
     initial_energy_ = total;
     have_initial_ = true;

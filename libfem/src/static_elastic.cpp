@@ -107,7 +107,9 @@ void check_supports(const TriMesh& mesh, const std::vector<std::uint8_t>& fixed)
        << p.count << " nodes) has " << free_motions << " of its 3 rigid motions unrestrained; it can still ";
     if (std::abs(v(2)) > 1e-6) {
       const double c = v(2) / L;
-      os << "rotate rigidly about (" << xc - v(1) / c << ", " << yc + v(0) / c << ")";
+      // Round-off of the eigenvector leaves ~1e-15 L in a centre at the origin: print it as 0.
+      auto clean = [L](double z) { return std::abs(z) < 1e-9 * L ? 0.0 : z; };
+      os << "rotate rigidly about (" << clean(xc - v(1) / c) << ", " << clean(yc + v(0) / c) << ")";
     } else {
       os << "translate rigidly along (" << v(0) / v.head<2>().norm() << ", " << v(1) / v.head<2>().norm()
          << ")";

@@ -77,8 +77,11 @@ class BlockSolver final : public Solver {
   // Area-weighted mean of the stresses of the elements around a node.
   Stress nodal_stress(int node) const;
   double nodal_plastic_strain(int node) const;
-  // Elastic strain energy of the current stresses.
+  // Elastic strain energy of the current stresses, of all blocks or of one.
   double strain_energy() const;
+  double strain_energy(const Block& b) const;
+  // 1/2 m v^2 with the velocities of the last half step.
+  double kinetic_energy() const;
   // Sum of the reaction forces over `nodes` on their driven (fixed or velocity) components.
   std::array<double, 2> reaction(const std::vector<int>& nodes) const;
   std::string element_name(int e) const;
@@ -108,10 +111,9 @@ class BlockSolver final : public Solver {
   std::vector<int> node_elem_start_, node_elem_;  // CSR: incidences 3e + corner, in element order
   std::array<double, 2> gravity_{0, 0};
   double alpha_ = 0;
-  long step_ = 0;
   // Energy accumulators.
-  double kinetic_ = 0, stress_work_ = 0, damping_ = 0, boundary_ = 0, contact_ = 0, external_ = 0;
-  double strain0_ = 0;
+  std::vector<double> stress_work_, strain0_;  // per block: accumulated S sigma : deps, initial strain energy
+  double damping_ = 0, boundary_ = 0, contact_ = 0, external_ = 0;
   bool finalized_ = false;
 };
 

@@ -102,5 +102,8 @@ inline void cst_forces(const CstGradients& g, double scale, CstResult& r) {
 // so dt = 2/omega is a stable step. omega^2 = (3/rho) * lambda_max(B^T D B), and the nonzero
 // eigenvalues of B^T D B are those of the 3x3 matrix D^(1/2) B B^T D^(1/2).
 double cst_omega_max_sq(const double x[6], const Material& m);
+// The same eigenvalue from the symmetric form D^(1/2) B B^T D^(1/2) by the trigonometric
+// method: slower, kept as the test's independent check of the fast one.
+double cst_omega_max_sq_reference(const double x[6], const Material& m);
 
 }  // namespace cdem

@@ -2,11 +2,13 @@
 // The energy ledger (DESIGN.md "Numbers we hold ourselves to").
 //
 // Works are accumulated each step as F(n) . (v(n-1/2) + v(n+1/2))/2 * dt, the pairing under which
-// the central difference scheme conserves kinetic energy exactly; stress work is accumulated per
-// element as S * mid-step stress : deps. The balance
+// the central difference scheme changes kinetic energy by exactly that work. Strain energy is
+// computed from the current stresses; plastic dissipation, for plastic materials only, is the
+// stress work (accumulated per element as S * mid-step stress : deps) not stored as strain energy.
+// The balance
 //   kinetic + strain + plastic + damping + boundary + contact - external_work - initial
-// therefore measures the time-integration error of the whole step, and plastic dissipation is the
-// stress work not stored as elastic strain energy.
+// therefore measures the mismatch between the nodal-force work and the stored energy: the
+// integration error of the whole step.
 #include <string>
 
 namespace cdem {
@@ -14,7 +16,6 @@ namespace cdem {
 struct EnergyLedger {
   double kinetic = 0;        // 1/2 m v(n+1/2)^2
   double strain = 0;         // elastic strain energy of the current stresses
-  double stress_work = 0;    // accumulated S sigma : deps (elastic + plastic)
   double plastic = 0;        // stress_work - (strain - initial strain): dissipated by plasticity
   double damping = 0;        // dissipated by local damping
   double boundary = 0;       // absorbed by viscous (non-reflecting) boundaries

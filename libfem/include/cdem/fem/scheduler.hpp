@@ -20,7 +20,10 @@ struct RunControl {
   long max_steps = -1;             // < 0: no limit
   double equilibrium_ratio = 0;    // > 0: stop when max unbalanced / mean applied force falls below it
   int equilibrium_every = 100;     // how often (steps) the equilibrium ratio is checked
-  int dt_every = 1;                // how often (steps) the stable step is recomputed
+  // How often (steps) the stable step is recomputed. Each recomputation costs about three element
+  // updates (bench BM_StableDt), so every 10 steps keeps it under a tenth of a step; between two,
+  // element geometry changes by ten steps of strain, far inside the safety factor.
+  int dt_every = 10;
   double dt_collapse_ratio = 1e-3; // stop when dt falls below this fraction of the first step
   bool progress = false;           // print progress to stderr
 };

@@ -1,0 +1,98 @@
+// The case executables of cases A, B and C, run as a user runs them; the checks read summary.json
+// (DESIGN.md: checks read summary.json, never the log).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Runs `app args` with its output in a fresh folder; returns the parsed summary.json.
+nlohmann::json run_case(const std::string& app, const std::string& args, const std::string& tag) {
+  const fs::path out = fs::temp_directory_path() / ("cdem_case_" + tag);
+  fs::remove_all(out);
+  const std::string cmd = std::string(CDEM_APPS_DIR) + "/" + app + " --no-plot --out " + out.string() + " " + args +
+                          " > " + (out.string() + ".log") + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(rc, 0) << cmd << " (log in " << out.string() << ".log)";
+  std::ifstream in(out / "summary.json");
+  EXPECT_TRUE(in.good()) << "no summary.json from " << cmd;
+  return in.good() ? nlohmann::json::parse(in) : nlohmann::json::object();
+}
+
+double err(const nlohmann::json& s, const char* key) { return s.at("errors").at(key).get<double>(); }
+double val(const nlohmann::json& s, const char* key) { return s.at("values").at(key).get<double>(); }
+
+}  // namespace
+
+// Every run's summary.json holds the keys the foundation issue lists.
+TEST(Cases, SummaryHasTheRequiredKeys) {
+  const auto s = run_case("wave_bar", "", "keys");
+  for (const char* k : {"case", "model", "level", "wall_s", "steps", "t_end", "dt", "dt_limited_by", "nodes",
+                        "particles", "elements", "contacts", "peak_rss_mb", "energy", "errors", "values"})
+    EXPECT_TRUE(s.contains(k)) << k;
+  for (const char* k : {"kinetic", "strain", "plastic", "damping", "external_work", "balance_error"})
+    EXPECT_TRUE(s.at("energy").contains(k)) << k;
+  EXPECT_EQ(s.at("case"), "wave_bar");
+  EXPECT_EQ(s.at("elements"), 2400);
+  EXPECT_NE(s.at("dt_limited_by").get<std::string>().find("element"), std::string::npos);
+}
+
+// Case C against the 1D closed form. The error must fall with --level (each level halves the
+// cell size). It falls toward a floor of about 1.7%: the 1D closed form ignores the bar's
+// 0.6 m height (the front of the pulse is two-dimensional), which no refinement removes; the
+// same runs on a 0.2 m bar reach 0.6% at level 2 (README). So the rate is measured on the
+// successive differences e(K) - e(K+1), which remove the floor: measured 1.3.
+TEST(Cases, WaveBarErrorFallsWithLevel) {
+  std::vector<double> e;
+  for (int level = 0; level <= 2; ++level) {
+    const auto s = run_case("wave_bar", "--level " + std::to_string(level), "wb" + std::to_string(level));
+    e.push_back(err(s, "velocity_rel_l2"));
+    RecordProperty("velocity_rel_l2_level" + std::to_string(level), std::to_string(e.back()));
+    EXPECT_LT(err(s, "peak_stress_rel"), 0.02) << "level " << level;   // 89 MPa to within 2%
+    EXPECT_LT(err(s, "arrival_time_rel"), 0.01) << "level " << level;  // half-amplitude time to 1%
+    EXPECT_LT(s.at("energy").at("balance_error").get<double>(), 0.01) << "level " << level;
+  }
+  EXPECT_LT(e[0], 0.05);
+  EXPECT_LT(e[1], e[0]);
+  EXPECT_LT(e[2], e[1]);
+  const double rate = std::log2((e[0] - e[1]) / (e[1] - e[2]));
+  RecordProperty("observed_rate", std::to_string(rate));
+  EXPECT_GT(rate, 0.8);  // first order at least (the kinks of the half-sine limit it below 2)
+}
+
+// Case A against the CHOLMOD fine-mesh reference (the precise one: it has the same fixed base)
+// and against the closed form, which ignores the base restraint: the model may be no further
+// from the closed form than the reference itself is, plus its own discretisation error.
+TEST(Cases, GravityColumnMatchesReferenceAndClosedForm) {
+  const auto s = run_case("gravity_column", "", "gc0");
+  RecordProperty("uy_rel_l2_ref", std::to_string(err(s, "uy_rel_l2_ref")));
+  EXPECT_LT(err(s, "uy_rel_l2_ref"), 0.01);  // 1 m cells against level 4: measured 0.23%
+  EXPECT_LT(err(s, "uy_rel_l2"), val(s, "closed_form_vs_ref_uy_rel_l2") + err(s, "uy_rel_l2_ref") + 1e-3);
+  EXPECT_LT(err(s, "sigma_yy_rel_l2"), 0.06);  // the base restraint disturbs sigma_yy over the bottom metres
+  EXPECT_LT(s.at("energy").at("balance_error").get<double>(), 1e-3);
+  EXPECT_GT(s.at("energy").at("damping").get<double>(), 0.0);  // it got there through damping
+}
+
+// Case B on both FEM meshes: the elastic stage follows the plane-strain modulus E/(1-nu^2) (the
+// fixed ends stiffen it by a few percent), and the peak stress is the Mohr-Coulomb uniaxial
+// strength 2C cos(phi)/(1 - sin(phi)) = 12.87 MPa of a plane-strain sample, within 5% for the
+// end restraint.
+TEST(Cases, UniaxialCompressionElasticSlopeAndPeakOnBothMeshes) {
+  for (const std::string scene : {"uniaxial_compression", "uniaxial_compression_cross"}) {
+    const auto s = run_case("uniaxial_compression", "--scene " + std::string(CDEM_SOURCE_DIR) + "/scenes/" + scene + ".json",
+                            scene);
+    const double slope = val(s, "elastic_slope_gpa"), modulus = val(s, "plane_strain_modulus_gpa");
+    const double peak = val(s, "peak_stress_mpa"), ucs = val(s, "mohr_coulomb_ucs_mpa");
+    RecordProperty(scene + "_peak_mpa", std::to_string(peak));
+    EXPECT_NEAR(slope, modulus, 0.05 * modulus) << scene;
+    EXPECT_NEAR(peak, ucs, 0.05 * ucs) << scene;
+    EXPECT_GT(s.at("energy").at("plastic").get<double>(), 0.0) << scene;  // it did yield
+    EXPECT_LT(s.at("energy").at("balance_error").get<double>(), 1e-3) << scene;
+  }
+}
