@@ -8,6 +8,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -41,6 +48,38 @@ TEST(Cases, SummaryHasTheRequiredKeys) {
   EXPECT_EQ(s.at("case"), "wave_bar");
   EXPECT_EQ(s.at("elements"), 2400);
   EXPECT_NE(s.at("dt_limited_by").get<std::string>().find("element"), std::string::npos);
+}
+
+// The frames a run writes open in VTK's own reader (as in ParaView) with the documented arrays,
+// and the .pvd series lists them all.
+TEST(Cases, OutputFramesReadBackInVtk) {
+  run_case("wave_bar", "", "frames");
+  const fs::path out = fs::temp_directory_path() / "cdem_case_frames";
+  std::ifstream pvd(out / "blocks.pvd");
+  const std::string text((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
+  int frames = 0;
+  for (std::size_t at = text.find("<DataSet"); at != std::string::npos; at = text.find("<DataSet", at + 1)) ++frames;
+  EXPECT_EQ(frames, 17);  // t = 0 and 16 frames over the run (scene output.frames)
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName((out / "blocks_00016.vtu").c_str());
+  reader->Update();
+  vtkUnstructuredGrid* g = reader->GetOutput();
+  ASSERT_EQ(g->GetNumberOfCells(), 2400);
+  for (const char* name : {"displacement", "velocity", "sxx", "syy", "sxy", "szz", "mean_stress", "plastic_strain"}) {
+    vtkDataArray* a = g->GetPointData()->GetArray(name);
+    ASSERT_NE(a, nullptr) << name;
+    EXPECT_EQ(a->GetNumberOfComponents(), std::string(name) == "displacement" || std::string(name) == "velocity" ? 3 : 1);
+  }
+  for (const char* name : {"sxx", "syy", "sxy", "szz", "mean_stress", "plastic_strain", "yield"})
+    EXPECT_NE(g->GetCellData()->GetArray(name), nullptr) << name;
+  // The last frame carries the pulse: some displacement, no NaN.
+  vtkDataArray* u = g->GetPointData()->GetArray("displacement");
+  double umax = 0;
+  for (vtkIdType i = 0; i < u->GetNumberOfTuples(); ++i) {
+    ASSERT_TRUE(std::isfinite(u->GetComponent(i, 0)));
+    umax = std::max(umax, std::abs(u->GetComponent(i, 0)));
+  }
+  EXPECT_GT(umax, 1e-3);
 }
 
 // Case C against the 1D closed form. The error must fall with --level (each level halves the

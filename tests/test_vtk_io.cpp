@@ -180,6 +180,20 @@ TEST_F(VtkIo, RejectsQuadCellNamingTheCell) {
   EXPECT_NE(msg.find("vtkQuad"), std::string::npos) << msg;
 }
 
+// Mesh generators write boundary lines and corner vertices as cells too: they are skipped, and
+// the triangles keep their file order.
+TEST_F(VtkIo, SkipsLineAndVertexCells) {
+  const std::vector<double> xy = {0, 0, 1, 0, 1, 1, 0, 1};
+  const std::vector<Cell> cells = {{VTK_VERTEX, {0}}, {VTK_LINE, {0, 1}}, {VTK_TRIANGLE, {0, 1, 2}},
+                                   {VTK_LINE, {1, 2}}, {VTK_TRIANGLE, {0, 2, 3}}};
+  const std::string path = file("with_lines.vtu");
+  write_xml_with_vtk(path, make_grid(xy, cells));
+  const cdem::TriMesh m = cdem::read_mesh(path);
+  ASSERT_EQ(m.num_elements(), 2);
+  EXPECT_EQ(m.tri[0], (std::array<int, 3>{0, 1, 2}));
+  EXPECT_EQ(m.tri[1], (std::array<int, 3>{0, 2, 3}));
+}
+
 TEST_F(VtkIo, RejectsMissingUnknownAndUnreadableFilesNamingThePath) {
   const std::string missing = file("no_such_mesh.vtu");
   std::string msg = message_of<cdem::InputError>([&] { cdem::read_mesh(missing); });

@@ -41,7 +41,7 @@ std::array<double, 2> update_element_range(int begin, int end, const std::array<
       }
       cst_forces(g, 1.0, r);
       stress[e] = r.sigma;
-      std::copy(r.f, r.f + 6, elem_force[e].begin());
+      for (int k = 0; k < 6; ++k) elem_force[e][k] = r.f[k];
       acc[0] += r.work;
     }
   });

@@ -202,9 +202,11 @@ YieldRegion mohr_coulomb_return_principal(double s[3], const Material& m, double
 }
 
 YieldRegion mohr_coulomb_return(Stress& st, const Material& m, double* dgamma_p) {
-  // In-plane principal stresses from Mohr's circle: centre c, radius r (hypot: no overflow, r >= |h|).
+  // In-plane principal stresses from Mohr's circle: centre c, radius r. A plain square root, not
+  // std::hypot: hypot's overflow guard cost a fifth of a plastic run, and stresses never come
+  // near 1e150; if h and xy are subnormal r may underflow to 0, which the rebuild below handles.
   const double c = 0.5 * (st.xx + st.yy), h = 0.5 * (st.xx - st.yy);
-  const double r = std::hypot(h, st.xy);
+  const double r = std::sqrt(h * h + st.xy * st.xy);
   double s[3] = {c + r, c - r, st.zz};
   const double t_eff = tension_limit(m);
   const double tol = kRelTol * stress_scale(s, m);

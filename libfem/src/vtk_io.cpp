@@ -88,9 +88,12 @@ TriMesh to_tri_mesh(vtkUnstructuredGrid* grid, const std::string& path) {
   }
 
   const vtkIdType num_cells = grid->GetNumberOfCells();
-  mesh.tri.resize(static_cast<std::size_t>(num_cells));
+  mesh.tri.reserve(static_cast<std::size_t>(num_cells));
   for (vtkIdType c = 0; c < num_cells; ++c) {
     const int type = grid->GetCellType(c);
+    // Mesh generators (gmsh among them) also write the boundary's lines and points as cells:
+    // they carry no area, so they are skipped; triangles are numbered in file order without them.
+    if (type == VTK_VERTEX || type == VTK_POLY_VERTEX || type == VTK_LINE || type == VTK_POLY_LINE) continue;
     vtkIdType npts = 0;
     const vtkIdType* pts = nullptr;
     grid->GetCellPoints(c, npts, pts);
@@ -110,8 +113,8 @@ TriMesh to_tri_mesh(vtkUnstructuredGrid* grid, const std::string& path) {
            << " points";
         throw InputError(os.str());
       }
-      mesh.tri[c][k] = static_cast<int>(pts[k]);
     }
+    mesh.tri.push_back({static_cast<int>(pts[0]), static_cast<int>(pts[1]), static_cast<int>(pts[2])});
   }
   return mesh;
 }

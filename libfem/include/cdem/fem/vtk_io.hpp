@@ -19,7 +19,8 @@ struct Field {
 };
 
 // Reads a triangle mesh from .vtu (XML) or .vtk (legacy unstructured grid); 2D, z ignored.
-// A missing or unreadable file, an unknown extension or a non-triangle cell is an InputError
+// Vertex and line cells (the boundary markers mesh generators such as gmsh write) are skipped.
+// A missing or unreadable file, an unknown extension or any other non-triangle cell is an InputError
 // naming the file (and the cell index). Then runs check_mesh(mesh, path), so an inverted or
 // degenerate triangle is rejected with its element index.
 TriMesh read_mesh(const std::string& path);
