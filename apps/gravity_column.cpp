@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
       out << r.y << "," << uy_cf.back() << "," << syy_cf.back() << "," << uy_ref.back() << ","
           << point_value(ref, p, "syy") << "\n";
     }
+    out.close();  // the plot in finish() reads it
     run.error("sigma_yy_rel_l2", rel_l2(syy, syy_cf));
     run.error("uy_rel_l2", rel_l2(uy, uy_cf));
     run.error("uy_rel_l2_ref", rel_l2(uy, uy_ref));

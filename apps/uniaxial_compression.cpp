@@ -31,9 +31,9 @@ int main(int argc, char** argv) {
     double peak = 0, peak_strain = 0, slope = 0;
     for (double r : ry) peak = std::max(peak, -r / width);
     // A perfectly plastic sample has a plateau, not a peak: report the strain at which the stress
-    // first reaches 99.5% of its maximum, which a plateau's noise does not move.
+    // first reaches 97% of its maximum: the onset of the plateau (which itself wobbles by ~2%).
     for (std::size_t i = 0; i < ry.size(); ++i)
-      if (-ry[i] / width >= 0.995 * peak) {
+      if (-ry[i] / width >= 0.97 * peak) {
         peak_strain = -uy[i] / height;
         break;
       }

@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
       peak_ref = std::max(peak_ref, std::abs(sxx_ref(t[i])));
       amp = std::max(amp, std::abs(v_ref(t[i])));
     }
+    ref.close();  // the plot in finish() reads it
     // Arrival: the first rise through half the pulse amplitude, for both.
     std::vector<double> tf, vf;
     for (int i = 0; i <= 100000; ++i) {

@@ -301,8 +301,7 @@ TEST(InputErrors, MonitorSamplesZero) {
 TEST(InputErrors, HugeIntegerOutOfRange) {
   json j = wave_bar();
   j["time"]["max_steps"] = json::parse("18446744073709551615");
-  // FAILS: Params::integer reads the unsigned 2^64-1 with get<long long>(), which wraps it to -1,
-  // so time.max_steps silently becomes -1 (no step limit) instead of an out-of-range InputError.
+  // Read as long long this would wrap to -1 (no step limit); it must be out of range instead.
   EXPECT_MESSAGE(scene_error(j), "bad.json", "'time.max_steps'", "18446744073709551615");
 }
 
@@ -468,8 +467,7 @@ TEST(InputErrors, ComponentFixedAndDriven) {
 TEST(InputErrors, ComponentFixedAndDrivenByTwoBoundaries) {
   json j = wave_bar();
   j["boundaries"][0] = {{"block", "bar"}, {"side", "left"}, {"fix", {"x"}}};  // [1] drives x on the left
-  // FAILS: nothing checks across boundaries: build_blocks calls BlockSolver::fix and then
-  // prescribe_velocity on the same left-side nodes, and the later call silently wins.
+  // Across boundaries: the later one must not silently win.
   EXPECT_MESSAGE(build_error(j), "bad.json", "boundaries[1]");
 }
 
@@ -641,3 +639,12 @@ TEST(InputErrors, LoadedSceneErrorNamesItsFile) {
 }
 
 }  // namespace
+
+// Rule: a cross lattice's height follows from its cells; a size that disagrees is rejected.
+TEST(InputErrors, CrossLatticeHeightMustMatchSize) {
+  json j = wave_bar();
+  j["blocks"][0]["mesh"]["rectangle"] = {{"size", {0.1, 0.3}}, {"cells", {20, 46}}, {"pattern", "cross"}};
+  EXPECT_MESSAGE(scene_error(j), "bad.json", "'blocks[0].mesh.rectangle.cells'", "cross lattice");
+  j["blocks"][0]["mesh"]["rectangle"]["size"] = {0.1, 0.2};  // 46 rows of 5 mm: 0.1992 m, within half a spacing
+  EXPECT_NO_THROW((void)cdem::parse_scene(j, "good.json"));
+}

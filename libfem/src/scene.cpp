@@ -56,6 +56,7 @@ MeshSpec parse_mesh(Params p) {
     m.size[0] = s[0], m.size[1] = s[1];
     m.cells[0] = static_cast<int>(c[0]), m.cells[1] = static_cast<int>(c[1]);
     if (m.cells[0] != c[0] || m.cells[1] != c[1]) r.fail("cells", "must be whole numbers");
+    m.pattern = pat == "regular" ? MeshPattern::regular : pat == "cross" ? MeshPattern::cross : MeshPattern::alternating;
     if (m.pattern == MeshPattern::cross) {
       // Staggered rows are sqrt(3)/2 of the spacing apart: the height follows from the cells.
       const double s = m.size[0] / m.cells[0], h = m.cells[1] * s * std::sqrt(3.0) / 2;
@@ -63,7 +64,6 @@ MeshSpec parse_mesh(Params p) {
         r.fail("cells", "gives a cross lattice " + std::to_string(h) + " high, but size[1] is " +
                             std::to_string(m.size[1]) + " (rows are sqrt(3)/2 x " + std::to_string(s) + " apart)");
     }
-    m.pattern = pat == "regular" ? MeshPattern::regular : pat == "cross" ? MeshPattern::cross : MeshPattern::alternating;
     r.finish();
   }
   p.finish();

@@ -193,6 +193,9 @@ void write_grid(const std::string& path, vtkUnstructuredGrid* grid) {
   writer->SetInputData(grid);
   writer->SetDataModeToAppended();  // VTK's default, stated so that it stays binary
   writer->EncodeAppendedDataOff();  // raw bytes rather than base64: a quarter smaller, faster
+  // LZ4 rather than the default zlib: a frame of 40k triangles writes in a few ms instead of ~0.1 s,
+  // for files about 1.5x larger; ParaView (and VTK >= 8) reads it.
+  writer->SetCompressorTypeToLZ4();
   if (writer->Write() != 1 || errors->seen)
     throw std::runtime_error(path + ": cannot write the file" + because(*errors));
 }
