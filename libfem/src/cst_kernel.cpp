@@ -4,16 +4,31 @@
 
 namespace cdem {
 
-double cst_omega_max_sq(const double x[6], const Material& m) {
+namespace {
+
+// Sums over the corners of the shape-function gradient products: sum (dN/dx)^2, sum (dN/dy)^2,
+// sum dN/dx dN/dy. They are all of B B^T that the element eigenvalue needs.
+struct GradientSums {
+  double bb = 0, cc = 0, bc = 0;
+};
+
+GradientSums gradient_sums(const double x[6]) {
   const CstGradients g = cst_gradients(x);
   const double inv = 1.0 / g.twice_area;
-  double sbb = 0, scc = 0, sbc = 0;
+  GradientSums s;
   for (int a = 0; a < 3; ++a) {
     const double b = g.b[a] * inv, c = g.c[a] * inv;
-    sbb += b * b;
-    scc += c * c;
-    sbc += b * c;
+    s.bb += b * b;
+    s.cc += c * c;
+    s.bc += b * c;
   }
+  return s;
+}
+
+}  // namespace
+
+double cst_omega_max_sq(const double x[6], const Material& m) {
+  const auto [sbb, scc, sbc] = gradient_sums(x);
   // The eigenvalues of B^T D B are those of C = (B B^T) D with, for engineering strains,
   // B B^T = [[sbb, 0, sbc], [0, scc, sbc], [sbc, sbc, sbb + scc]] and
   // D = [[a, l, 0], [l, a, 0], [0, 0, G]], a = K + 4G/3, l = K - 2G/3. Its characteristic
@@ -62,15 +77,7 @@ double sym3_max_eigenvalue(const double a[3][3]) {
 }  // namespace
 
 double cst_omega_max_sq_reference(const double x[6], const Material& m) {
-  const CstGradients g = cst_gradients(x);
-  const double inv = 1.0 / g.twice_area;
-  double sbb = 0, scc = 0, sbc = 0;
-  for (int a = 0; a < 3; ++a) {
-    const double b = g.b[a] * inv, c = g.c[a] * inv;
-    sbb += b * b;
-    scc += c * c;
-    sbc += b * c;
-  }
+  const auto [sbb, scc, sbc] = gradient_sums(x);
   // B B^T for engineering strains (exx, eyy, gxy).
   const double bbt[3][3] = {{sbb, 0, sbc}, {0, scc, sbc}, {sbc, sbc, sbb + scc}};
   // D^(1/2) from D's eigenpairs: (1,1,0)/sqrt2 -> 2K + 2G/3, (1,-1,0)/sqrt2 -> 2G, (0,0,1) -> G.
