@@ -130,6 +130,23 @@ TEST(TimeStep, OneTwentyPercentIsCaughtByTheGuards) {
   }
 }
 
+// The same step in a Mohr-Coulomb plate does not blow up: plasticity caps the stresses and the
+// run silently makes energy (measured: kinetic energy from 4 J to 1.6 kJ in 10^4 steps). The
+// energy guard must catch it.
+TEST(TimeStep, OneTwentyPercentIsCaughtInAPlasticBodyToo) {
+  BlockSolver b;
+  b.add_block("plate", rectangle_mesh(0, 0, 2.0, 0.6, 20, 6, MeshPattern::regular),
+              test::rock(MaterialModel::mohr_coulomb));
+  b.finalize();
+  try {
+    vibrate(b, 1.2, 10000);
+    FAIL() << "the run at 1.2 x the critical step did not stop";
+  } catch (const InstabilityError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("energy balance"));
+    EXPECT_THAT(e.what(), HasSubstr("block 'plate' element"));  // what limits dt
+  }
+}
+
 // Guard: a NaN velocity stops the run at that step, naming the node.
 TEST(TimeStep, NaNIsCaughtWithStepAndNode) {
   BlockSolver b = plate(MeshPattern::regular);

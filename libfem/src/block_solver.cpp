@@ -17,7 +17,7 @@ namespace cdem {
 namespace {
 
 // Element update (METHOD.md 5) over one block's elements: trial stress, plastic correction,
-// nodal forces into the per-element buffer. Returns {stress work, number of inverted elements}.
+// nodal forces into the per-element buffer. Returns {plastic work, number of inverted elements}.
 template <MaterialModel M>
 std::array<double, 2> update_element_range(int begin, int end, const std::array<int, 3>* tri, const double* x,
                                       const double* v, const Material& mat, double dt, Stress* stress,
@@ -35,14 +35,17 @@ std::array<double, 2> update_element_range(int begin, int end, const std::array<
       const CstGradients g = cst_trial(xe, ve, stress[e], mat, dt, r);
       if (!(r.twice_area > 0)) acc[1] += 1;
       if constexpr (M != MaterialModel::elastic) {
+        const Stress trial = r.sigma;
         double dg = 0;
         region[e] = plastic_correction<M>(r.sigma, mat, &dg);
-        plastic_strain[e] += dg;
+        if (region[e] != YieldRegion::elastic) {
+          plastic_strain[e] += dg;
+          acc[0] += 0.5 * r.twice_area * plastic_work_density(trial, r.sigma, mat);
+        }
       }
       cst_forces(g, 1.0, r);
       stress[e] = r.sigma;
       for (int k = 0; k < 6; ++k) elem_force[e][k] = r.f[k];
-      acc[0] += r.work;
     }
   });
 }
@@ -104,9 +107,7 @@ void BlockSolver::finalize() {
   std::vector<int> fill(node_elem_start_.begin(), node_elem_start_.end() - 1);
   for (int e = 0; e < ne; ++e)
     for (int k = 0; k < 3; ++k) node_elem_[fill[tri[e][k]]++] = 3 * e + k;
-  stress_work_.assign(blocks_.size(), 0.0);
-  strain0_.clear();
-  for (const Block& b : blocks_) strain0_.push_back(strain_energy(b));
+  plastic_work_.assign(blocks_.size(), 0.0);
   finalized_ = true;
 }
 
@@ -247,7 +248,7 @@ void BlockSolver::update_elements(const StepInfo& s) {
       case MaterialModel::mohr_coulomb: run.template operator()<MaterialModel::mohr_coulomb>(); break;
       case MaterialModel::water: run.template operator()<MaterialModel::water>(); break;
     }
-    stress_work_[&b - blocks_.data()] += r[0];
+    plastic_work_[&b - blocks_.data()] += r[0];
     if (r[1] > 0) {
       int e = b.elem_begin;
       double a2 = 0;
@@ -377,11 +378,8 @@ double BlockSolver::kinetic_energy() const {
 
 void BlockSolver::add_energy(EnergyLedger& l) const {
   l.kinetic += kinetic_energy();
-  for (std::size_t i = 0; i < blocks_.size(); ++i) {
-    const double u = strain_energy(blocks_[i]);
-    l.strain += u;
-    if (blocks_[i].material.model != MaterialModel::elastic) l.plastic += stress_work_[i] - (u - strain0_[i]);
-  }
+  l.strain += strain_energy();
+  for (double w : plastic_work_) l.plastic += w;
   l.damping += damping_;
   l.boundary += boundary_;
   l.contact += contact_;

@@ -202,6 +202,9 @@ YieldRegion mohr_coulomb_return_principal(double s[3], const Material& m, double
 }
 
 YieldRegion mohr_coulomb_return(Stress& st, const Material& m, double* dgamma_p) {
+  // A non-finite trial (an element that collapsed this step) is left as it is: the solver's guards
+  // then stop the run naming the element, instead of this return throwing inside a parallel loop.
+  if (!std::isfinite(st.xx + st.yy + st.xy + st.zz)) return YieldRegion::elastic;
   // In-plane principal stresses from Mohr's circle: centre c, radius r. A plain square root, not
   // std::hypot: hypot's overflow guard cost a fifth of a plastic run, and stresses never come
   // near 1e150; if h and xy are subnormal r may underflow to 0, which the rebuild below handles.

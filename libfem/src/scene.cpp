@@ -180,6 +180,8 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
   s.time.equilibrium_every = t.integer("equilibrium_every", 100, Range::closed(1, 1e9));
   s.time.dt_every = t.integer("dt_every", 10, Range::closed(1, 1e9));
   s.time.dt_collapse_ratio = t.number("dt_collapse_ratio", 1e-3, Range::open(0.0, 1.0));
+  s.time.energy_guard = t.number("energy_guard", 0.05, Range::non_negative());
+  s.time.energy_every = t.integer("energy_every", 100, Range::closed(1, 1e9));
   s.quick_t_end = t.number("quick_t_end", s.time.t_end, Range::positive());
   t.finish();
 

@@ -81,6 +81,17 @@ RunResult Scheduler::run(const RunControl& c) {
       r.equilibrium_ratio = mean > 0 ? mx / mean : 0.0;
       r.reached_equilibrium = r.equilibrium_ratio < c.equilibrium_ratio;
     }
+    if (c.energy_guard > 0 && r.steps % c.energy_every == 0) {
+      const EnergyLedger l = ledger();
+      if (l.balance_error > c.energy_guard) {
+        std::ostringstream os;
+        os << "step " << r.steps << " (t = " << done.t << " s): the energy balance error reached " << l.balance_error
+           << " (guard " << c.energy_guard << "): the run is creating energy (kinetic " << l.kinetic << " J, strain "
+           << l.strain << " J, plastic " << l.plastic << " J, external work " << l.external_work
+           << " J); it is unstable: reduce time.safety (dt " << s.dt << " s, limited by " << est.limited_by << ")";
+        throw InstabilityError(os.str());
+      }
+    }
     phase("observers");
     for (auto& o : observers_) o(done, r);
     if (r.reached_equilibrium) break;

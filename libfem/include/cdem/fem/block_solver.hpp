@@ -112,7 +112,7 @@ class BlockSolver final : public Solver {
   std::array<double, 2> gravity_{0, 0};
   double alpha_ = 0;
   // Energy accumulators.
-  std::vector<double> stress_work_, strain0_;  // per block: accumulated S sigma : deps, initial strain energy
+  std::vector<double> plastic_work_;  // per block: accumulated plastic dissipation
   double damping_ = 0, boundary_ = 0, contact_ = 0, external_ = 0;
   bool finalized_ = false;
 };

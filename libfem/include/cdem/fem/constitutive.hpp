@@ -40,4 +40,16 @@ inline double strain_energy_density(const Stress& s, const Material& m) {
   return (m.G > 0 ? dev2 / (4 * m.G) : 0.0) + p * p / (2 * m.K);
 }
 
+// Plastic work density of one return: the returned stress times the plastic strain increment
+// C^-1 (trial - returned). Non-negative for a return onto the yield surface (METHOD.md 6), so the
+// ledger's plastic dissipation is measured, not inferred from the balance.
+inline double plastic_work_density(const Stress& trial, const Stress& s, const Material& m) {
+  const Stress d{trial.xx - s.xx, trial.yy - s.yy, trial.xy - s.xy, trial.zz - s.zz};
+  const double p = (d.xx + d.yy + d.zz) / 3.0;
+  const double vol = p / (3 * m.K), dev = m.G > 0 ? 1.0 / (2 * m.G) : 0.0;
+  const double exx = (d.xx - p) * dev + vol, eyy = (d.yy - p) * dev + vol, ezz = (d.zz - p) * dev + vol;
+  const double exy = d.xy * dev;
+  return s.xx * exx + s.yy * eyy + s.zz * ezz + 2 * s.xy * exy;
+}
+
 }  // namespace cdem

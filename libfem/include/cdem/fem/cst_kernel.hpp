@@ -15,7 +15,6 @@ struct CstResult {
   Stress sigma;        // new stress (P9, after the rotation and the plastic correction P12)
   double f[6];         // nodal forces fx0, fy0, fx1, fy1, fx2, fy2, already scaled (P13, P14)
   double deps[3];      // strain increment xx, yy, xy (tensor component), P7
-  double work;         // stress work S * mid-step stress : deps, for the energy ledger
   double twice_area;   // 2S in the current configuration; <= 0 means the element inverted
 };
 
@@ -78,18 +77,13 @@ inline CstGradients cst_trial(const double x[6], const double v[6], const Stress
   r.sigma.yy = s.yy + 2 * m.G * r.deps[1] + lam * dth;
   r.sigma.xy = s.xy + 2 * m.G * r.deps[2];
   r.sigma.zz = s.zz + lam * dth;
-  // Keep the rotated old stress for the work integral (the rotation itself does no work).
-  r.work = s.xx * r.deps[0] + s.yy * r.deps[1] + 2 * s.xy * r.deps[2];
   r.twice_area = g.twice_area;
   return g;
 }
 
-// Nodal forces F_a = -scale * S * sigma . grad N_a (P13, P14; minus with outward normals) and the
-// stress work S * (old + new)/2 : deps.
+// Nodal forces F_a = -scale * S * sigma . grad N_a (P13, P14; minus with outward normals).
 inline void cst_forces(const CstGradients& g, double scale, CstResult& r) {
   const Stress& s = r.sigma;
-  r.work = 0.25 * g.twice_area *
-           (r.work + s.xx * r.deps[0] + s.yy * r.deps[1] + 2 * s.xy * r.deps[2]);
   const double h = -0.5 * scale;
   for (int a = 0; a < 3; ++a) {
     r.f[2 * a] = h * (s.xx * g.b[a] + s.xy * g.c[a]);

@@ -3,12 +3,12 @@
 //
 // Works are accumulated each step as F(n) . (v(n-1/2) + v(n+1/2))/2 * dt, the pairing under which
 // the central difference scheme changes kinetic energy by exactly that work. Strain energy is
-// computed from the current stresses; plastic dissipation, for plastic materials only, is the
-// stress work (accumulated per element as S * mid-step stress : deps) not stored as strain energy.
-// The balance
+// computed from the current stresses; plastic dissipation is accumulated per element and return
+// as S * sigma : C^-1 (trial - returned), never negative. The balance
 //   kinetic + strain + plastic + damping + boundary + contact - external_work - initial
-// therefore measures the mismatch between the nodal-force work and the stored energy: the
-// integration error of the whole step.
+// therefore measures the mismatch between the nodal-force work and the energy stored or
+// dissipated: the integration error of the whole step. A run that creates energy (an unstable
+// step) shows it here, and the scheduler's energy guard stops it.
 #include <string>
 
 namespace cdem {
@@ -16,7 +16,7 @@ namespace cdem {
 struct EnergyLedger {
   double kinetic = 0;        // 1/2 m v(n+1/2)^2
   double strain = 0;         // elastic strain energy of the current stresses
-  double plastic = 0;        // stress_work - (strain - initial strain): dissipated by plasticity
+  double plastic = 0;        // dissipated by plastic returns
   double damping = 0;        // dissipated by local damping
   double boundary = 0;       // absorbed by viscous (non-reflecting) boundaries
   double contact = 0;        // stored or dissipated in contact springs (later solvers)

@@ -4,7 +4,8 @@
 //   1. update topology   2. clear forces   3. internal forces   4. contact forces
 //   5. boundary and damping forces   6. integrate   7. observers (monitors, ledger, output)
 //   8. the next dt = safety * min over solvers of the stable step
-// and it stops with a message naming the step and the entity when the step collapses.
+// and it stops with a message naming the step and the entity when the step collapses, or when
+// the energy balance fails (the run creates energy).
 #include <functional>
 #include <string>
 #include <vector>
@@ -25,6 +26,11 @@ struct RunControl {
   // element geometry changes by ten steps of strain, far inside the safety factor.
   int dt_every = 10;
   double dt_collapse_ratio = 1e-3; // stop when dt falls below this fraction of the first step
+  // Energy guard: stop when the ledger's balance error exceeds this (checked every energy_every
+  // steps). An unstable step in a plastic body need not blow up: plasticity caps the stresses and
+  // the run goes on making energy, silently. The balance catches that; sound runs stay below 1e-3.
+  double energy_guard = 0.05;
+  int energy_every = 100;
   bool progress = false;           // print progress to stderr
 };
 
