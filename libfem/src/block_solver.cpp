@@ -82,6 +82,7 @@ void BlockSolver::finalize() {
     dof.assign(2 * nn, DofKind::free);
     dof_function.assign(2 * nn, -1);
   }
+  if (dashpot_of_node_.empty()) dashpot_of_node_.assign(nn, -1);
   stress.assign(ne, Stress{});
   plastic_strain.assign(ne, 0.0);
   region.assign(ne, YieldRegion::elastic);
@@ -161,6 +162,9 @@ void BlockSolver::add_viscous_boundary(int block, const std::vector<int>& nodes)
   for (const auto& [n, s] : area) {
     const double len = std::hypot(s[0], s[1]);
     if (len <= 0) continue;
+    if (dashpot_of_node_.empty()) dashpot_of_node_.assign(num_nodes(), -1);
+    if (dashpot_of_node_[n] >= 0) throw InputError(node_name(n) + " is on two viscous boundaries");
+    dashpot_of_node_[n] = static_cast<int>(dashpots_.size());
     dashpots_.push_back({n, s[0] / len, s[1] / len, len, m.rho * m.p_wave_speed(), m.rho * m.s_wave_speed()});
   }
 }
@@ -292,50 +296,77 @@ void BlockSolver::boundary_forces(const StepInfo&) {
       f_ext[2 * n + 1] += mass[n] * gravity_[1];
     }
   }
-  // Viscous boundary: traction -rho c_p v_n normal and -rho c_s v_s tangential (METHOD.md 10).
-  for (const Dashpot& d : dashpots_) {
-    const double vx = v[2 * d.node], vy = v[2 * d.node + 1];
-    const double vn = vx * d.nx + vy * d.ny;
-    const double tx = vx - vn * d.nx, ty = vy - vn * d.ny;
-    f_bnd[2 * d.node] = -d.length * (d.rho_cp * vn * d.nx + d.rho_cs * tx);
-    f_bnd[2 * d.node + 1] = -d.length * (d.rho_cp * vn * d.ny + d.rho_cs * ty);
-  }
 }
 
 void BlockSolver::integrate(const StepInfo& s) {
   const int nn = num_nodes();
   const double dt = s.dt, t_half = s.t + 0.5 * dt, alpha = alpha_;
   // Sums: external work, damping, boundary, contact, count of non-finite dofs.
-  const auto sums = chunked_reduce<5>(2 * nn, [&](int b, int e, std::array<double, 5>& acc) {
-    for (int i = b; i < e; ++i) {
-      const int n = i / 2;
-      const double m = mass[n], vo = v[i];
-      const double f = f_int[i] + f_ext[i] + f_bnd[i] + f_con[i];
-      double vn, fd = 0;
-      switch (dof[i]) {
-        case DofKind::free:
-          // Local (non-viscous) damping F_d = -alpha |F| sign(v) (METHOD.md 1).
-          if (alpha > 0 && vo != 0) fd = -alpha * std::abs(f) * (vo > 0 ? 1.0 : -1.0);
-          vn = vo + dt * (f + fd) / m;
-          reaction_f[i] = 0;
-          break;
-        case DofKind::fixed:
-          vn = 0;
-          reaction_f[i] = m * (vn - vo) / dt - f;
-          break;
-        default:
-          vn = functions_[dof_function[i]](t_half);
-          reaction_f[i] = m * (vn - vo) / dt - f;
-          break;
+  const auto sums = chunked_reduce<5>(nn, [&](int b, int e, std::array<double, 5>& acc) {
+    for (int n = b; n < e; ++n) {
+      const double m = mass[n];
+      double vo[2], vn[2], f[2], fd[2] = {0, 0};
+      for (int c = 0; c < 2; ++c) {
+        const int i = 2 * n + c;
+        vo[c] = v[i];
+        f[c] = f_int[i] + f_ext[i] + f_con[i];
+        switch (dof[i]) {
+          case DofKind::free:
+            // Local (non-viscous) damping F_d = -alpha |F| sign(v) (METHOD.md 1).
+            if (alpha > 0 && vo[c] != 0) fd[c] = -alpha * std::abs(f[c]) * (vo[c] > 0 ? 1.0 : -1.0);
+            vn[c] = vo[c] + dt * (f[c] + fd[c]) / m;
+            break;
+          case DofKind::fixed:
+            vn[c] = 0;
+            break;
+          default:
+            vn[c] = functions_[dof_function[i]](t_half);
+            break;
+        }
       }
-      const double vbar_dt = 0.5 * (vo + vn) * dt;
-      acc[0] += (f_ext[i] + reaction_f[i]) * vbar_dt;
-      acc[1] -= fd * vbar_dt;
-      acc[2] -= f_bnd[i] * vbar_dt;
-      acc[3] -= f_con[i] * vbar_dt;
-      v[i] = vn;
-      x[i] += dt * vn;
-      if (!std::isfinite(vn) || !std::isfinite(x[i])) acc[4] += 1;
+      // Viscous boundary (METHOD.md 10): traction -rho c_p v_n normal, -rho c_s v_s tangential, as
+      // a 2x2 dashpot matrix C. It is integrated implicitly (trapezoidal): the force is -C times the
+      // mid-step velocity, so (m/dt + C/2) v_new = (m/dt - C/2) v_old + F on the free components.
+      // An explicit dashpot would lower the stable step below the elements' (the wave bar with a
+      // viscous end blew up at 0.8 x); this one adds no limit.
+      double fb[2] = {0, 0};
+      if (const int k = dashpot_of_node_[n]; k >= 0) {
+        const Dashpot& d = dashpots_[k];
+        const double cn = d.length * d.rho_cp, cs = d.length * d.rho_cs;
+        const double C[2][2] = {{cs + (cn - cs) * d.nx * d.nx, (cn - cs) * d.nx * d.ny},
+                                {(cn - cs) * d.nx * d.ny, cs + (cn - cs) * d.ny * d.ny}};
+        const bool fr[2] = {dof[2 * n] == DofKind::free, dof[2 * n + 1] == DofKind::free};
+        double A[2][2], rhs[2];
+        for (int c = 0; c < 2; ++c) {
+          rhs[c] = m / dt * vo[c] + f[c] + fd[c];
+          for (int q = 0; q < 2; ++q) {
+            A[c][q] = (c == q ? m / dt : 0.0) + 0.5 * C[c][q];
+            rhs[c] -= 0.5 * C[c][q] * vo[q];
+          }
+        }
+        if (fr[0] && fr[1]) {
+          const double det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
+          vn[0] = (rhs[0] * A[1][1] - A[0][1] * rhs[1]) / det;
+          vn[1] = (A[0][0] * rhs[1] - A[1][0] * rhs[0]) / det;
+        } else {
+          for (int c = 0; c < 2; ++c)
+            if (fr[c]) vn[c] = (rhs[c] - A[c][1 - c] * vn[1 - c]) / A[c][c];  // the other is driven
+        }
+        for (int c = 0; c < 2; ++c) fb[c] = -0.5 * (C[c][0] * (vo[0] + vn[0]) + C[c][1] * (vo[1] + vn[1]));
+      }
+      for (int c = 0; c < 2; ++c) {
+        const int i = 2 * n + c;
+        f_bnd[i] = fb[c];
+        reaction_f[i] = dof[i] == DofKind::free ? 0.0 : m * (vn[c] - vo[c]) / dt - f[c] - fb[c];
+        const double vbar_dt = 0.5 * (vo[c] + vn[c]) * dt;
+        acc[0] += (f_ext[i] + reaction_f[i]) * vbar_dt;
+        acc[1] -= fd[c] * vbar_dt;
+        acc[2] -= fb[c] * vbar_dt;
+        acc[3] -= f_con[i] * vbar_dt;
+        v[i] = vn[c];
+        x[i] += dt * vn[c];
+        if (!std::isfinite(vn[c]) || !std::isfinite(x[i])) acc[4] += 1;
+      }
     }
   });
   if (sums[4] > 0) {

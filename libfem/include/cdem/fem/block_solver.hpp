@@ -91,7 +91,7 @@ class BlockSolver final : public Solver {
   std::vector<double> x0, x, v;    // reference and current position, velocity v(n-1/2) -> v(n+1/2)
   std::vector<double> f_int;       // deformation forces gathered from the elements
   std::vector<double> f_ext;       // gravity and applied loads
-  std::vector<double> f_bnd;       // viscous boundary forces
+  std::vector<double> f_bnd;       // viscous boundary forces (of the last step, set in integrate)
   std::vector<double> f_con;       // contact forces written by contact sets (phase 4)
   std::vector<double> mass;        // lumped nodal mass
   std::vector<double> reaction_f;  // reaction on driven dofs from the last step
@@ -108,6 +108,7 @@ class BlockSolver final : public Solver {
   std::vector<Block> blocks_;
   std::vector<VelocityFunction> functions_;
   std::vector<Dashpot> dashpots_;
+  std::vector<int> dashpot_of_node_;  // index into dashpots_, or -1
   std::vector<int> node_elem_start_, node_elem_;  // CSR: incidences 3e + corner, in element order
   std::array<double, 2> gravity_{0, 0};
   double alpha_ = 0;
