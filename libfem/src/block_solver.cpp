@@ -78,10 +78,7 @@ void BlockSolver::finalize() {
   f_bnd.assign(2 * nn, 0.0);
   f_con.assign(2 * nn, 0.0);
   reaction_f.assign(2 * nn, 0.0);
-  if (dof.size() != static_cast<std::size_t>(2 * nn)) {
-    dof.assign(2 * nn, DofKind::free);
-    dof_function.assign(2 * nn, -1);
-  }
+  ensure_dofs();
   if (dashpot_of_node_.empty()) dashpot_of_node_.assign(nn, -1);
   stress.assign(ne, Stress{});
   plastic_strain.assign(ne, 0.0);
@@ -112,11 +109,14 @@ void BlockSolver::finalize() {
   finalized_ = true;
 }
 
+void BlockSolver::ensure_dofs() {
+  if (dof.size() == 2 * mass.size()) return;
+  dof.assign(2 * num_nodes(), DofKind::free);
+  dof_function.assign(2 * num_nodes(), -1);
+}
+
 void BlockSolver::fix(int node, int comp) {
-  if (dof.empty()) {
-    dof.assign(2 * num_nodes(), DofKind::free);
-    dof_function.assign(2 * num_nodes(), -1);
-  }
+  ensure_dofs();
   dof[2 * node + comp] = DofKind::fixed;
   dof_function[2 * node + comp] = -1;
 }
@@ -127,10 +127,7 @@ int BlockSolver::add_velocity_function(const VelocityFunction& f) {
 }
 
 void BlockSolver::prescribe_velocity(int node, int comp, int function) {
-  if (dof.empty()) {
-    dof.assign(2 * num_nodes(), DofKind::free);
-    dof_function.assign(2 * num_nodes(), -1);
-  }
+  ensure_dofs();
   dof[2 * node + comp] = DofKind::velocity;
   dof_function[2 * node + comp] = function;
 }

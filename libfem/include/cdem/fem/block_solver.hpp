@@ -105,6 +105,7 @@ class BlockSolver final : public Solver {
   std::vector<std::array<double, 6>> elem_force;  // per-element nodal forces before the gather
 
  private:
+  void ensure_dofs();  // every dof free until fixed or driven
   std::vector<Block> blocks_;
   std::vector<VelocityFunction> functions_;
   std::vector<Dashpot> dashpots_;
