@@ -45,6 +45,12 @@ int main(int argc, char** argv) {
         break;
       }
     }
+    // The plateau: the mean stress over the second half of the run (well past its onset). Its
+    // wobble of ~2% makes the peak sensitive to round-off; the mean is the robust figure.
+    double plateau = 0;
+    int count = 0;
+    for (std::size_t i = ry.size() / 2; i < ry.size(); ++i, ++count) plateau += -ry[i] / width;
+    run.value("plateau_stress_mpa", count ? plateau / count / 1e6 : 0.0);
     run.value("peak_stress_mpa", peak / 1e6);
     run.value("peak_strain", peak_strain);
     run.value("elastic_slope_gpa", slope / 1e9);
