@@ -296,90 +296,15 @@ void BlockSolver::boundary_forces(const StepInfo&) {
 }
 
 void BlockSolver::integrate(const StepInfo& s) {
-  const int nn = num_nodes();
-  const double dt = s.dt, t_half = s.t + 0.5 * dt, alpha = alpha_;
-  // Sums: external work, damping, boundary, contact, count of non-finite dofs.
-  const auto sums = chunked_reduce<5>(nn, [&](int b, int e, std::array<double, 5>& acc) {
-    for (int n = b; n < e; ++n) {
-      const double m = mass[n];
-      double vo[2], vn[2], f[2], fd[2] = {0, 0};
-      for (int c = 0; c < 2; ++c) {
-        const int i = 2 * n + c;
-        vo[c] = v[i];
-        f[c] = f_int[i] + f_ext[i] + f_con[i];
-        switch (dof[i]) {
-          case DofKind::free:
-            // Local (non-viscous) damping F_d = -alpha |F| sign(v) (METHOD.md 1).
-            if (alpha > 0 && vo[c] != 0) fd[c] = -alpha * std::abs(f[c]) * (vo[c] > 0 ? 1.0 : -1.0);
-            vn[c] = vo[c] + dt * (f[c] + fd[c]) / m;
-            break;
-          case DofKind::fixed:
-            vn[c] = 0;
-            break;
-          default:
-            vn[c] = functions_[dof_function[i]](t_half);
-            break;
-        }
-      }
-      // Viscous boundary (METHOD.md 10): traction -rho c_p v_n normal, -rho c_s v_s tangential, as
-      // a 2x2 dashpot matrix C. It is integrated implicitly (trapezoidal): the force is -C times the
-      // mid-step velocity, so (m/dt + C/2) v_new = (m/dt - C/2) v_old + F on the free components.
-      // An explicit dashpot would lower the stable step below the elements' (the wave bar with a
-      // viscous end blew up at 0.8 x); this one adds no limit.
-      double fb[2] = {0, 0};
-      if (const int k = dashpot_of_node_[n]; k >= 0) {
-        const Dashpot& d = dashpots_[k];
-        const double cn = d.length * d.rho_cp, cs = d.length * d.rho_cs;
-        const double C[2][2] = {{cs + (cn - cs) * d.nx * d.nx, (cn - cs) * d.nx * d.ny},
-                                {(cn - cs) * d.nx * d.ny, cs + (cn - cs) * d.ny * d.ny}};
-        const bool fr[2] = {dof[2 * n] == DofKind::free, dof[2 * n + 1] == DofKind::free};
-        double A[2][2], rhs[2];
-        for (int c = 0; c < 2; ++c) {
-          rhs[c] = m / dt * vo[c] + f[c] + fd[c];
-          for (int q = 0; q < 2; ++q) {
-            A[c][q] = (c == q ? m / dt : 0.0) + 0.5 * C[c][q];
-            rhs[c] -= 0.5 * C[c][q] * vo[q];
-          }
-        }
-        if (fr[0] && fr[1]) {
-          const double det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
-          vn[0] = (rhs[0] * A[1][1] - A[0][1] * rhs[1]) / det;
-          vn[1] = (A[0][0] * rhs[1] - A[1][0] * rhs[0]) / det;
-        } else {
-          for (int c = 0; c < 2; ++c)
-            if (fr[c]) vn[c] = (rhs[c] - A[c][1 - c] * vn[1 - c]) / A[c][c];  // the other is driven
-        }
-        for (int c = 0; c < 2; ++c) fb[c] = -0.5 * (C[c][0] * (vo[0] + vn[0]) + C[c][1] * (vo[1] + vn[1]));
-      }
-      for (int c = 0; c < 2; ++c) {
-        const int i = 2 * n + c;
-        f_bnd[i] = fb[c];
-        reaction_f[i] = dof[i] == DofKind::free ? 0.0 : m * (vn[c] - vo[c]) / dt - f[c] - fb[c];
-        const double vbar_dt = 0.5 * (vo[c] + vn[c]) * dt;
-        acc[0] += (f_ext[i] + reaction_f[i]) * vbar_dt;
-        acc[1] -= fd[c] * vbar_dt;
-        acc[2] -= fb[c] * vbar_dt;
-        acc[3] -= f_con[i] * vbar_dt;
-        v[i] = vn[c];
-        x[i] += dt * vn[c];
-        if (!std::isfinite(vn[c]) || !std::isfinite(x[i])) acc[4] += 1;
-      }
-    }
-  });
-  if (sums[4] > 0) {
-    for (int i = 0; i < 2 * nn; ++i)
-      if (!std::isfinite(v[i]) || !std::isfinite(x[i])) {
-        std::ostringstream os;
-        os << "step " << s.step << " (t = " << s.t << " s): " << node_name(i / 2) << " has a non-finite "
-           << (std::isfinite(v[i]) ? "position" : "velocity") << " (" << (i % 2 ? "y" : "x")
-           << " component; force " << f_int[i] + f_ext[i] + f_bnd[i] + f_con[i] << " N)";
-        throw InstabilityError(os.str());
-      }
-  }
-  external_ += sums[0];
-  damping_ += sums[1];
-  boundary_ += sums[2];
-  contact_ += sums[3];
+  const PointArrays p{num_nodes(), mass.data(),       x.data(),           v.data(),          f_int.data(),
+                      f_ext.data(), f_con.data(),     f_bnd.data(),       reaction_f.data(), dof.data(),
+                      dof_function.data(), functions_.data(), dashpots_.data(), dashpot_of_node_.data()};
+  const MotionSums sums = integrate_points(p, s.t, s.dt, alpha_);
+  if (sums.bad_point >= 0) throw InstabilityError(non_finite_message(p, s, node_name(sums.bad_point), sums.bad_point));
+  external_ += sums.external;
+  damping_ += sums.damping;
+  boundary_ += sums.boundary;
+  contact_ += sums.contact;
 }
 
 double BlockSolver::strain_energy(const Block& b) const {

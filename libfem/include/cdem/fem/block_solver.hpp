@@ -10,6 +10,7 @@
 #include "cdem/fem/boundary.hpp"
 #include "cdem/fem/material.hpp"
 #include "cdem/fem/mesh.hpp"
+#include "cdem/fem/motion.hpp"
 #include "cdem/fem/solver.hpp"
 
 namespace cdem {
@@ -20,17 +21,6 @@ struct Block {
   Material material;
   int node_begin = 0, node_end = 0;  // its nodes in the solver's arrays
   int elem_begin = 0, elem_end = 0;  // its elements
-};
-
-// How a degree of freedom is driven.
-enum class DofKind : std::uint8_t { free = 0, fixed = 1, velocity = 2 };
-
-// A node on a viscous (Lysmer-Kuhlemeyer) boundary: its outward unit normal and its share of the
-// boundary length (METHOD.md 10).
-struct Dashpot {
-  int node;
-  double nx, ny, length;
-  double rho_cp, rho_cs;  // impedances of the block's material
 };
 
 class BlockSolver final : public Solver {

@@ -1,0 +1,100 @@
+#include "cdem/fem/motion.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "cdem/fem/parallel.hpp"
+
+namespace cdem {
+
+MotionSums integrate_points(const PointArrays& p, double t, double dt, double alpha) {
+  const double t_half = t + 0.5 * dt;
+  // Sums: external work, damping, boundary, contact, count of non-finite dofs.
+  const auto sums = chunked_reduce<5>(p.n, [&](int b, int e, std::array<double, 5>& acc) {
+    for (int n = b; n < e; ++n) {
+      const double m = p.mass[n];
+      double vo[2], vn[2], f[2], fd[2] = {0, 0};
+      for (int c = 0; c < 2; ++c) {
+        const int i = 2 * n + c;
+        vo[c] = p.v[i];
+        f[c] = p.f_int[i] + p.f_ext[i] + p.f_con[i];
+        switch (p.dof[i]) {
+          case DofKind::free:
+            // Local (non-viscous) damping F_d = -alpha |F| sign(v) (METHOD.md 1).
+            if (alpha > 0 && vo[c] != 0) fd[c] = -alpha * std::abs(f[c]) * (vo[c] > 0 ? 1.0 : -1.0);
+            vn[c] = vo[c] + dt * (f[c] + fd[c]) / m;
+            break;
+          case DofKind::fixed:
+            vn[c] = 0;
+            break;
+          default:
+            vn[c] = p.functions[p.dof_function[i]](t_half);
+            break;
+        }
+      }
+      // Viscous boundary (METHOD.md 10): traction -rho c_p v_n normal, -rho c_s v_s tangential, as
+      // a 2x2 dashpot matrix C. It is integrated implicitly (trapezoidal): the force is -C times the
+      // mid-step velocity, so (m/dt + C/2) v_new = (m/dt - C/2) v_old + F on the free components.
+      // An explicit dashpot would lower the stable step below the elements' (the wave bar with a
+      // viscous end blew up at 0.8 x); this one adds no limit.
+      double fb[2] = {0, 0};
+      if (const int k = p.dashpot_of_node[n]; k >= 0) {
+        const Dashpot& d = p.dashpots[k];
+        const double cn = d.length * d.rho_cp, cs = d.length * d.rho_cs;
+        const double C[2][2] = {{cs + (cn - cs) * d.nx * d.nx, (cn - cs) * d.nx * d.ny},
+                                {(cn - cs) * d.nx * d.ny, cs + (cn - cs) * d.ny * d.ny}};
+        const bool fr[2] = {p.dof[2 * n] == DofKind::free, p.dof[2 * n + 1] == DofKind::free};
+        double A[2][2], rhs[2];
+        for (int c = 0; c < 2; ++c) {
+          rhs[c] = m / dt * vo[c] + f[c] + fd[c];
+          for (int q = 0; q < 2; ++q) {
+            A[c][q] = (c == q ? m / dt : 0.0) + 0.5 * C[c][q];
+            rhs[c] -= 0.5 * C[c][q] * vo[q];
+          }
+        }
+        if (fr[0] && fr[1]) {
+          const double det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
+          vn[0] = (rhs[0] * A[1][1] - A[0][1] * rhs[1]) / det;
+          vn[1] = (A[0][0] * rhs[1] - A[1][0] * rhs[0]) / det;
+        } else {
+          for (int c = 0; c < 2; ++c)
+            if (fr[c]) vn[c] = (rhs[c] - A[c][1 - c] * vn[1 - c]) / A[c][c];  // the other is driven
+        }
+        for (int c = 0; c < 2; ++c) fb[c] = -0.5 * (C[c][0] * (vo[0] + vn[0]) + C[c][1] * (vo[1] + vn[1]));
+      }
+      for (int c = 0; c < 2; ++c) {
+        const int i = 2 * n + c;
+        p.f_bnd[i] = fb[c];
+        p.reaction[i] = p.dof[i] == DofKind::free ? 0.0 : m * (vn[c] - vo[c]) / dt - f[c] - fb[c];
+        const double vbar_dt = 0.5 * (vo[c] + vn[c]) * dt;
+        acc[0] += (p.f_ext[i] + p.reaction[i]) * vbar_dt;
+        acc[1] -= fd[c] * vbar_dt;
+        acc[2] -= fb[c] * vbar_dt;
+        acc[3] -= p.f_con[i] * vbar_dt;
+        p.v[i] = vn[c];
+        p.x[i] += dt * vn[c];
+        if (!std::isfinite(vn[c]) || !std::isfinite(p.x[i])) acc[4] += 1;
+      }
+    }
+  });
+  MotionSums m{sums[0], sums[1], sums[2], sums[3], -1};
+  if (sums[4] > 0)
+    for (int i = 0; i < 2 * p.n && m.bad_point < 0; ++i)
+      if (!std::isfinite(p.v[i]) || !std::isfinite(p.x[i])) m.bad_point = i / 2;
+  return m;
+}
+
+std::string non_finite_message(const PointArrays& p, const StepInfo& s, const std::string& point_name, int point) {
+  std::ostringstream os;
+  os << "step " << s.step << " (t = " << s.t << " s): " << point_name << " has a non-finite ";
+  for (int c = 0; c < 2; ++c) {
+    const int i = 2 * point + c;
+    if (std::isfinite(p.v[i]) && std::isfinite(p.x[i])) continue;
+    os << (std::isfinite(p.v[i]) ? "position" : "velocity") << " (" << (c ? "y" : "x") << " component; force "
+       << p.f_int[i] + p.f_ext[i] + p.f_bnd[i] + p.f_con[i] << " N)";
+    break;
+  }
+  return os.str();
+}
+
+}  // namespace cdem

@@ -1,0 +1,57 @@
+#pragma once
+// Contacts between particles (METHOD.md 2): a static bin grid builds compressed-row candidate
+// lists at cutoff + skin, rebuilt only when a particle has moved more than half the skin since
+// the last build; every step the exact test d_ij < R_i + R_j + delta is applied to the
+// candidates, and each particle's contact list is sorted counter-clockwise by position angle with
+// the 30-degree pruning rule (the farther of two neighbours closer than 30 degrees is dropped).
+#include <vector>
+
+namespace cdem::pcmm {
+
+// Candidate pairs within max(2R) + delta + skin, as compressed rows: the candidates of particle
+// i are index[start[i] .. start[i+1]), every j != i, in increasing j (so lists are symmetric and
+// the order never depends on the bin layout or the thread count).
+class CandidateList {
+ public:
+  // (Re)builds from positions x (2 per particle) and radii r; cutoff for a pair is
+  // r_i + r_j + delta + skin.
+  void build(const std::vector<double>& x, const std::vector<double>& r, double delta, double skin);
+  // True when some particle has moved more than skin / 2 since the last build (LAMMPS's rule).
+  bool needs_rebuild(const std::vector<double>& x) const;
+  const std::vector<int>& start() const { return start_; }
+  const std::vector<int>& index() const { return index_; }
+  long builds() const { return builds_; }
+
+ private:
+  std::vector<int> start_, index_;
+  std::vector<double> x_at_build_;
+  double skin_ = 0;
+  long builds_ = 0;
+};
+
+// All pairs within r_i + r_j + delta + skin by brute force, in the same layout (the tests'
+// reference for CandidateList).
+void brute_force_candidates(const std::vector<double>& x, const std::vector<double>& r, double delta,
+                            double skin, std::vector<int>& start, std::vector<int>& index);
+
+// The exact contact test (P1).
+inline bool touching(const double* x, const double* r, int i, int j, double delta) {
+  const double dx = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1], s = r[i] + r[j] + delta;
+  return dx * dx + dy * dy < s * s;
+}
+
+// Each particle's contact list: the touching candidates sorted counter-clockwise by position
+// angle (atan2 from the host, in (-pi, pi]), then pruned: walking the sorted list cyclically,
+// wherever two adjacent neighbours are less than 30 degrees apart the one farther from the host
+// is removed, and the walk repeats until no adjacent pair is closer than 30 degrees. Lists are
+// therefore not symmetric. Ties in angle are broken by index, so the result is deterministic.
+struct ContactLists {
+  std::vector<int> start, nbr;  // compressed rows, as CandidateList
+};
+void build_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
+                         double delta, ContactLists& out);
+// The unpruned touching relation (symmetric), same layout: what the element conditions use.
+void build_touching_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
+                          double delta, ContactLists& out);
+
+}  // namespace cdem::pcmm

@@ -1,0 +1,64 @@
+#pragma once
+// The PCMM element system (METHOD.md 3 and 4): triangles made from particle contacts, stored in
+// their host particle's list, deleted when they fail a condition and created from the contact
+// lists, with the superposition count N of each.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "cdem/pcmm/contacts.hpp"
+
+namespace cdem::pcmm {
+
+// The quantities the creation and deletion conditions need.
+struct ElementRules {
+  double delta = 0;                 // contact search tolerance (P1)
+  double min_angle_deg = 30;        // P2: each interior angle in (min, max)
+  double max_angle_deg = 150;
+  double min_edge_factor = 0.5;     // P3: each edge > factor x the mean radius of its three particles
+};
+
+// Conditions P1-P3 for the triangle (a, b, c) at the current positions.
+bool element_conditions_hold(const double* x, const double* r, int a, int b, int c, const ElementRules& rules);
+
+// Host a's counter-clockwise neighbours n_i, n_i+1 may span a triangle only when the
+// counter-clockwise gap from n_i to n_i+1 seen from a is below 180 degrees (METHOD.md 3,
+// "Subtlety"): a gap of 180 or more has nothing on that side.
+bool gap_below_180(const double* x, int a, int b, int c);
+
+// The element system. Elements are kept sorted by their key (host, b, c), where the host is the
+// particle whose list stores the element and (b, c) its counter-clockwise neighbours, so that the
+// order, and every sum taken in it, is the same however the elements were made.
+class ElementSystem {
+ public:
+  using Key = std::array<int, 3>;  // host, b, c (counter-clockwise)
+
+  // One step of METHOD.md 1 (3) and (4): deletes the elements that fail P1-P3, then creates the
+  // candidates of the hosts' contact lists that pass them and are new. With `full` every host is
+  // examined; otherwise only the hosts whose contact list changed since the last update, and the
+  // candidate gaps that failed last time (their geometry may have changed), which gives exactly
+  // the same element system (a test proves it). Returns true if the element set changed.
+  bool update(const std::vector<double>& x, const std::vector<double>& r, const ContactLists& contacts,
+              const ContactLists& touching, const ElementRules& rules, bool full);
+
+  const std::vector<Key>& keys() const { return keys_; }
+  // N of each element (METHOD.md 4, Open): the size of the largest clique of mutually touching
+  // particles that holds the element, from the touching relation of the last update.
+  const std::vector<int>& n() const { return n_; }
+  int size() const { return static_cast<int>(keys_.size()); }
+  long hosts_examined() const { return hosts_examined_; }  // in the last update, for the skip's savings
+
+ private:
+  std::vector<Key> keys_;
+  std::vector<int> n_;
+  ContactLists last_contacts_;
+  std::vector<Key> open_gaps_;  // candidate gaps that failed a condition last time, sorted
+  long hosts_examined_ = 0;
+};
+
+// The largest clique of mutually touching particles that holds a, b and c, from a symmetric
+// touching relation (compressed rows, sorted): 3 + the largest clique among their common
+// touching neighbours.
+int clique_size(const ContactLists& touching, int a, int b, int c);
+
+}  // namespace cdem::pcmm

@@ -1,0 +1,152 @@
+#include "cdem/pcmm/elements.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <iterator>
+#include <numbers>
+
+namespace cdem::pcmm {
+
+namespace {
+
+// |cos| bound of the angle window: theta in (min, max) <=> cos(max) < cos(theta) < cos(min).
+struct AngleWindow {
+  double cos_lo, cos_hi;  // cos(max), cos(min)
+};
+
+AngleWindow window(const ElementRules& r) {
+  constexpr double deg = std::numbers::pi / 180;
+  return {std::cos(r.max_angle_deg * deg), std::cos(r.min_angle_deg * deg)};
+}
+
+bool angle_ok(double ux, double uy, double vx, double vy, const AngleWindow& w) {
+  const double c = (ux * vx + uy * vy) / std::sqrt((ux * ux + uy * uy) * (vx * vx + vy * vy));
+  return c > w.cos_lo && c < w.cos_hi;
+}
+
+bool touch(const double* x, const double* r, int i, int j, double delta) { return touching(x, r, i, j, delta); }
+
+// The cyclically adjacent pairs (n_i, n_i+1) of host a's contact list: its candidate gaps.
+template <class F>
+void for_each_gap(const ContactLists& c, int a, F&& f) {
+  const int b = c.start[a], e = c.start[a + 1], k = e - b;
+  if (k < 2) return;
+  // With two neighbours both gaps are candidates; at most one of them is below 180 degrees.
+  for (int i = 0; i < k; ++i) f(c.nbr[b + i], c.nbr[b + (i + 1) % k]);
+}
+
+bool same_row(const ContactLists& a, const ContactLists& b, int i) {
+  if (b.start.size() != a.start.size()) return false;
+  const int la = a.start[i + 1] - a.start[i], lb = b.start[i + 1] - b.start[i];
+  return la == lb && std::equal(a.nbr.begin() + a.start[i], a.nbr.begin() + a.start[i + 1], b.nbr.begin() + b.start[i]);
+}
+
+}  // namespace
+
+bool element_conditions_hold(const double* x, const double* r, int a, int b, int c, const ElementRules& rules) {
+  // P1: all three pairs touch.
+  if (!touch(x, r, a, b, rules.delta) || !touch(x, r, b, c, rules.delta) || !touch(x, r, a, c, rules.delta))
+    return false;
+  // P3: each edge longer than factor x the mean radius of the three particles.
+  const double lmin = rules.min_edge_factor * (r[a] + r[b] + r[c]) / 3, l2 = lmin * lmin;
+  const double abx = x[2 * b] - x[2 * a], aby = x[2 * b + 1] - x[2 * a + 1];
+  const double acx = x[2 * c] - x[2 * a], acy = x[2 * c + 1] - x[2 * a + 1];
+  const double bcx = x[2 * c] - x[2 * b], bcy = x[2 * c + 1] - x[2 * b + 1];
+  if (!(abx * abx + aby * aby > l2) || !(acx * acx + acy * acy > l2) || !(bcx * bcx + bcy * bcy > l2)) return false;
+  // P2: each interior angle in (30, 150) degrees.
+  const AngleWindow w = window(rules);
+  return angle_ok(abx, aby, acx, acy, w) && angle_ok(-abx, -aby, bcx, bcy, w) && angle_ok(-acx, -acy, -bcx, -bcy, w);
+}
+
+bool gap_below_180(const double* x, int a, int b, int c) {
+  const double abx = x[2 * b] - x[2 * a], aby = x[2 * b + 1] - x[2 * a + 1];
+  const double acx = x[2 * c] - x[2 * a], acy = x[2 * c + 1] - x[2 * a + 1];
+  return abx * acy - aby * acx > 0;
+}
+
+int clique_size(const ContactLists& t, int a, int b, int c) {
+  // Common touching neighbours of a, b and c (rows are sorted by index).
+  int common[16], nc = 0;
+  for (int k = t.start[a]; k < t.start[a + 1] && nc < 16; ++k) {
+    const int j = t.nbr[k];
+    if (j == b || j == c) continue;
+    if (std::binary_search(t.nbr.begin() + t.start[b], t.nbr.begin() + t.start[b + 1], j) &&
+        std::binary_search(t.nbr.begin() + t.start[c], t.nbr.begin() + t.start[c + 1], j))
+      common[nc++] = j;
+  }
+  // The largest mutually touching subset of them, by enumeration (nc is 0 to 3 in practice).
+  int best = 0;
+  for (unsigned mask = 1; mask < (1u << nc); ++mask) {
+    const int size = std::popcount(mask);
+    if (size <= best) continue;
+    bool clique = true;
+    for (int i = 0; i < nc && clique; ++i)
+      for (int j = i + 1; j < nc && clique; ++j)
+        if ((mask >> i & 1u) && (mask >> j & 1u))
+          clique = std::binary_search(t.nbr.begin() + t.start[common[i]], t.nbr.begin() + t.start[common[i] + 1],
+                                      common[j]);
+    if (clique) best = size;
+  }
+  return 3 + best;
+}
+
+bool ElementSystem::update(const std::vector<double>& xs, const std::vector<double>& rs, const ContactLists& contacts,
+                           const ContactLists& touching_lists, const ElementRules& rules, bool full) {
+  const double* x = xs.data();
+  const double* r = rs.data();
+  const int np = static_cast<int>(rs.size());
+  const bool have_last = last_contacts_.start.size() == contacts.start.size();
+  std::vector<char> changed(np, 1);
+  if (!full && have_last)
+    for (int p = 0; p < np; ++p) changed[p] = !same_row(contacts, last_contacts_, p);
+
+  // (3) Deletion: every element is checked every step.
+  std::vector<Key> kept, deleted;
+  kept.reserve(keys_.size());
+  for (const Key& k : keys_) (element_conditions_hold(x, r, k[0], k[1], k[2], rules) ? kept : deleted).push_back(k);
+
+  // (4) Creation from the candidate gaps of the hosts to examine.
+  auto exists = [&](const Key& k) { return std::binary_search(kept.begin(), kept.end(), k); };
+  std::vector<Key> created, open;
+  auto examine = [&](int a, int b, int c) {
+    const Key k{a, b, c};
+    if (exists(k)) return;
+    if (gap_below_180(x, a, b, c) && element_conditions_hold(x, r, a, b, c, rules)) created.push_back(k);
+    else open.push_back(k);
+  };
+  hosts_examined_ = 0;
+  for (int a = 0; a < np; ++a)
+    if (changed[a]) {
+      ++hosts_examined_;
+      for_each_gap(contacts, a, [&](int b, int c) { examine(a, b, c); });
+    }
+  if (!full && have_last) {
+    // Unchanged hosts: their candidates are last step's. Those that were not elements are the open
+    // gaps; an element deleted now that is one of its host's candidates joins them (it fails now,
+    // so it is open, not created).
+    for (const Key& k : open_gaps_)
+      if (!changed[k[0]]) examine(k[0], k[1], k[2]);
+    for (const Key& k : deleted)
+      if (!changed[k[0]]) {
+        bool candidate = false;
+        for_each_gap(contacts, k[0], [&](int b, int c) { candidate = candidate || (b == k[1] && c == k[2]); });
+        if (candidate) open.push_back(k);
+      }
+  }
+  std::sort(created.begin(), created.end());
+  created.erase(std::unique(created.begin(), created.end()), created.end());
+  std::sort(open.begin(), open.end());
+  open.erase(std::unique(open.begin(), open.end()), open.end());
+  open_gaps_ = std::move(open);
+
+  const bool changed_set = !deleted.empty() || !created.empty();
+  keys_.clear();
+  std::merge(kept.begin(), kept.end(), created.begin(), created.end(), std::back_inserter(keys_));
+  n_.resize(keys_.size());
+  for (std::size_t e = 0; e < keys_.size(); ++e) n_[e] = clique_size(touching_lists, keys_[e][0], keys_[e][1], keys_[e][2]);
+  last_contacts_ = contacts;
+  return changed_set;
+}
+
+}  // namespace cdem::pcmm
