@@ -104,7 +104,11 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   // (3) Deletion: every element is checked every step.
   std::vector<Key> kept, deleted;
   kept.reserve(keys_.size());
-  for (const Key& k : keys_) (element_conditions_hold(x, r, k[0], k[1], k[2], rules) ? kept : deleted).push_back(k);
+  // Besides P1-P3 an element must still be counter-clockwise: the angle conditions are blind to a
+  // triangle that turned over within one step.
+  for (const Key& k : keys_)
+    (element_conditions_hold(x, r, k[0], k[1], k[2], rules) && gap_below_180(x, k[0], k[1], k[2]) ? kept : deleted)
+        .push_back(k);
 
   // (4) Creation from the candidate gaps of the hosts to examine.
   auto exists = [&](const Key& k) { return std::binary_search(kept.begin(), kept.end(), k); };

@@ -1,0 +1,410 @@
+// Contacts between particles (METHOD.md 2): bin-grid candidate lists, the exact touching test on
+// them, and the counter-clockwise, 30-degree-pruned contact lists.
+//
+// Every per-particle result depends only on that particle's inputs, and each OpenMP loop writes
+// only its own particle's row, so all outputs are bit-identical for any thread count.
+#include "cdem/pcmm/contacts.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace cdem::pcmm {
+namespace {
+
+// The candidate test, written once so the bin grid and the brute force round identically. The
+// pair cutoff is ((r_i + r_j) + delta) + skin: the first sum commutes exactly, and dx -> -dx
+// leaves the squares unchanged, so (i, j) and (j, i) always agree and the lists are symmetric.
+inline bool within_cutoff(double xi, double yi, double ri, double xj, double yj, double rj, double delta,
+                          double skin) {
+  const double dx = xj - xi, dy = yj - yi, s = ri + rj + delta + skin;
+  return dx * dx + dy * dy < s * s;
+}
+
+void check_sizes(const std::vector<double>& x, const std::vector<double>& r, const char* who) {
+  if (x.size() != 2 * r.size())
+    throw std::invalid_argument(std::string(who) + ": x holds " + std::to_string(x.size()) +
+                                " values, expected 2 per radius (" + std::to_string(r.size()) + " radii)");
+  if (r.size() >= static_cast<std::size_t>(INT_MAX)) throw std::length_error(std::string(who) + ": too many particles");
+}
+
+// Rows hold few entries (about 4-30), nearly sorted when particles are numbered along the
+// domain: insertion sort beats std::sort there, and it is what keeps rows in increasing index.
+inline void sort_small(int* a, int m) {
+  if (m > 32) {
+    std::sort(a, a + m);
+    return;
+  }
+  for (int k = 1; k < m; ++k) {
+    const int v = a[k];
+    int q = k;
+    for (; q > 0 && a[q - 1] > v; --q) a[q] = a[q - 1];
+    a[q] = v;
+  }
+}
+
+// Turns per-row counts held in start[1..n] into row offsets; int offsets (the header's layout)
+// so the total is checked.
+void prefix_sum(std::vector<int>& start, const char* who) {
+  long long total = 0;
+  for (std::size_t i = 1; i < start.size(); ++i) {
+    total += start[i];
+    if (total > INT_MAX) throw std::length_error(std::string(who) + ": more than INT_MAX list entries");
+    start[i] = static_cast<int>(total);
+  }
+}
+
+// A particle as the bin grid stores it: in cell order, so a row of three cells is one contiguous run.
+struct Binned {
+  double x, y, r;
+  int id;
+};
+
+// A touching neighbour while its host's contact list is built.
+struct Nbr {
+  double ux, uy;  // direction from the host: (dx, dy), or (1, 0) when coincident (atan2(0, 0) = 0)
+  double u2;      // |u|^2
+  double d2;      // squared distance from the host: "farther" means larger d2
+  double p;       // pseudo-angle in (-2, 2], monotone in atan2(dy, dx) over (-pi, pi]
+  int id;
+};
+
+// A pseudo-angle with the order of atan2 on (-pi, pi], at the cost of one division and no
+// trigonometry: t = dy / (|dx| + |dy|) in [-1, 1] on the right half-plane, reflected to (1, 2] and
+// (-2, -1] on the left. Rotating by 90 degrees adds 1 (mod 4): p(theta + 90) = p(theta) + 1, so a
+// pseudo-angle difference below 1 means a true angle difference below 90 degrees. The negative x
+// axis maps to 2 (atan2's +pi) whatever the sign of zero in dy, matching the (-pi, pi] range.
+inline double pseudo_angle(double dx, double dy) {
+  const double a = std::fabs(dx) + std::fabs(dy);
+  if (a == 0) return 0;
+  const double t = dy / a;
+  if (dx >= 0) return t;
+  return dy >= 0 ? 2 - t : -2 - t;
+}
+
+// The counter-clockwise gap from a to b (b follows a in the sorted cyclic list, dp = p_b - p_a,
+// plus 4 for the wrap-around pair) when it is below 30 degrees, as a key that grows as the gap
+// shrinks (cos^2 of the gap, in (3/4, 1]); -1 when the gap is 30 degrees or more.
+// The 30-degree test is exact up to the rounding of a few products, with no trigonometric
+// approximation: with dp < 1 the gap lies in [0, 90) degrees, where gap < 30 <=> cos(gap) >
+// sqrt(3)/2 <=> dot > 0 and 4 dot^2 > 3 |a|^2 |b|^2. Using dp (not the sign of a cross product)
+// to place the gap in [0, 90) keeps the test consistent with the sort: two nearly parallel
+// neighbours whose rounded pseudo-angles come out in the "wrong" order still count as a gap of
+// about 0, never about 360.
+inline double close_key(const Nbr& a, const Nbr& b, double dp) {
+  if (!(dp < 1)) return -1;
+  const double dot = a.ux * b.ux + a.uy * b.uy;
+  if (!(dot > 0)) return -1;
+  const double dd = dot * dot, nn = a.u2 * b.u2;
+  if (!(4 * dd > 3 * nn)) return -1;
+  return dd / nn;
+}
+
+// After pruning every cyclically adjacent gap is at least 30 degrees and the gaps sum to 360,
+// so no list keeps more than 12 neighbours (the exact test misjudges a gap only within rounding
+// of 30 degrees, far from the 27.7 degrees a 13th neighbour would force). Each particle's result
+// is written into a fixed 12-slot row, then compacted: one pass of the geometry instead of two.
+constexpr int kMaxKept = 12;
+
+// One particle's contact list (see build_contact_lists); writes the ids into out, returns their count.
+// nb has room for the whole candidate row.
+int contacts_of(int i, const int* cand, int m, const double* x, const double* r, double delta, Nbr* nb,
+                int* out) {
+  const double xi = x[2 * i], yi = x[2 * i + 1];
+  int k = 0;
+  for (int c = 0; c < m; ++c) {
+    const int j = cand[c];
+    if (!touching(x, r, i, j, delta)) continue;  // the header's exact test: contacts are a subset of touching
+    const double dx = x[2 * j] - xi, dy = x[2 * j + 1] - yi, d2 = dx * dx + dy * dy;
+    Nbr& e = nb[k++];
+    e.id = j;
+    e.d2 = d2;
+    e.p = pseudo_angle(dx, dy);
+    if (d2 > 0) {
+      e.ux = dx, e.uy = dy, e.u2 = d2;
+    } else {
+      e.ux = 1, e.uy = 0, e.u2 = 1;
+    }
+  }
+  if (k == 0) return 0;
+
+  // Counter-clockwise from -180 degrees (exclusive) by pseudo-angle, ties by index.
+  auto before = [](const Nbr& a, const Nbr& b) { return a.p < b.p || (a.p == b.p && a.id < b.id); };
+  if (k > 24) {
+    std::sort(nb, nb + k, before);
+  } else {
+    for (int a = 1; a < k; ++a) {
+      const Nbr v = nb[a];
+      int q = a;
+      for (; q > 0 && before(v, nb[q - 1]); --q) nb[q] = nb[q - 1];
+      nb[q] = v;
+    }
+  }
+
+  // key[q]: the gap from list position q to its successor (the last wraps to the first). With one
+  // neighbour the wrap pair is (a, a) with dp = 4: a 360-degree gap, nothing to prune.
+  double key[64];
+  double* keys = k <= 64 ? key : nullptr;
+  std::vector<double> big;  // only for pathological rows longer than 64 (huge delta); never in the hot path
+  if (!keys) {
+    big.resize(k);
+    keys = big.data();
+  }
+  auto gap_key = [&](int q) {
+    const int s = q + 1 == k ? 0 : q + 1;
+    const double dp = nb[s].p - nb[q].p + (q + 1 == k ? 4.0 : 0.0);
+    return close_key(nb[q], nb[s], dp);
+  };
+  bool any = false;
+  for (int q = 0; q < k; ++q) {
+    keys[q] = gap_key(q);
+    any |= keys[q] >= 0;
+  }
+
+  // The 30-degree pruning, in a fixed and documented order so the result is deterministic: while
+  // some adjacent pair is closer than 30 degrees, take the pair with the smallest gap (largest
+  // key; equal keys: the lowest list position, i.e. the first counter-clockwise from -180
+  // degrees), and remove the one of the two farther from the host (equal distances: the higher
+  // index). Only the gap of the removed element's predecessor changes; the others are kept.
+  // Smallest-gap-first also makes the result independent of where the -180 cut falls, except
+  // for exact ties in gap.
+  while (any) {
+    int best = -1;
+    double best_key = -1;
+    for (int q = 0; q < k; ++q)
+      if (keys[q] > best_key) best_key = keys[q], best = q;
+    if (best < 0) break;
+    const int a = best, b = best + 1 == k ? 0 : best + 1;
+    const int victim = nb[a].d2 != nb[b].d2 ? (nb[a].d2 > nb[b].d2 ? a : b) : (nb[a].id > nb[b].id ? a : b);
+    for (int q = victim; q + 1 < k; ++q) nb[q] = nb[q + 1], keys[q] = keys[q + 1];
+    --k;
+    const int pred = victim == 0 ? k - 1 : victim - 1;  // k >= 1 here: a pair had two distinct members
+    keys[pred] = gap_key(pred);
+  }
+
+  for (int q = 0; q < k; ++q) out[q] = nb[q].id;
+  return k;
+}
+
+}  // namespace
+
+void CandidateList::build(const std::vector<double>& x, const std::vector<double>& r, double delta, double skin) {
+  check_sizes(x, r, "CandidateList::build");
+  if (!(skin >= 0)) throw std::invalid_argument("CandidateList::build: skin must be >= 0, got " + std::to_string(skin));
+  const int n = static_cast<int>(r.size());
+  start_.assign(n + 1, 0);
+  index_.clear();
+  x_at_build_ = x;
+  skin_ = skin;
+  ++builds_;
+  if (n == 0) return;
+
+  // Bounding box and radius range.
+  double xmin = x[0], xmax = x[0], ymin = x[1], ymax = x[1], rmin = r[0], rmax = r[0];
+  int bad = 0;
+#pragma omp parallel for schedule(static) reduction(min : xmin, ymin, rmin) reduction(max : xmax, ymax, rmax) \
+    reduction(+ : bad)
+  for (int i = 0; i < n; ++i) {
+    const double xi = x[2 * i], yi = x[2 * i + 1], ri = r[i];
+    if (!std::isfinite(xi) || !std::isfinite(yi) || !std::isfinite(ri)) ++bad;
+    xmin = std::min(xmin, xi), xmax = std::max(xmax, xi);
+    ymin = std::min(ymin, yi), ymax = std::max(ymax, yi);
+    rmin = std::min(rmin, ri), rmax = std::max(rmax, ri);
+  }
+  if (bad) throw std::invalid_argument("CandidateList::build: " + std::to_string(bad) + " non-finite positions or radii");
+  // A negative pair cutoff s would make d^2 < s^2 accept far pairs: refuse it.
+  if (!(rmin + rmin + delta + skin >= 0))
+    throw std::invalid_argument("CandidateList::build: r_i + r_j + delta + skin must be >= 0");
+  const double reach = rmax + rmax + delta + skin;  // the largest pair cutoff (rounding is monotone)
+  if (!std::isfinite(reach)) throw std::invalid_argument("CandidateList::build: non-finite cutoff");
+  if (reach == 0) return;  // every cutoff is 0: d^2 < 0 never holds
+
+  // Cell size: the largest cutoff plus a relative margin of 1e-6, so that a pair the rounded test
+  // accepts is never put two cells apart by the rounding of the cell coordinates (those errors are
+  // ~1e-16 times the cell count per axis). A cloud spread far apart would need a huge, mostly
+  // empty grid; cells are then enlarged until there are at most about 2 per particle (larger
+  // cells only cost search time, never correctness).
+  const double w = xmax - xmin, h = ymax - ymin;
+  double cell = reach * (1 + 1e-6), inv = 1 / cell;
+  const double max_cells = 2.0 * n + 64;
+  while ((std::floor(w * inv) + 1) * (std::floor(h * inv) + 1) > max_cells) cell *= 1.5, inv = 1 / cell;
+  const int nx = static_cast<int>(w * inv) + 1, ny = static_cast<int>(h * inv) + 1, ncell = nx * ny;
+
+  // Counting sort into cells: cell_start[c] .. cell_start[c+1] are cell c's particles, in
+  // increasing index (the scatter runs serially in i). Scratch is kept per calling thread and
+  // reused across builds.
+  static thread_local std::vector<int> cell_of_tl, cell_start_tl;
+  static thread_local std::vector<Binned> binned_tl;
+  std::vector<int>& cell_of = cell_of_tl;
+  std::vector<int>& cell_start = cell_start_tl;
+  std::vector<Binned>& binned = binned_tl;
+  cell_of.resize(n);
+  cell_start.assign(ncell + 1, 0);
+  binned.resize(n);
+  int* co = cell_of.data();
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    const int cx = std::min(static_cast<int>((x[2 * i] - xmin) * inv), nx - 1);
+    const int cy = std::min(static_cast<int>((x[2 * i + 1] - ymin) * inv), ny - 1);
+    co[i] = cy * nx + cx;
+  }
+  for (int i = 0; i < n; ++i) ++cell_start[co[i] + 1];
+  for (int c = 0; c < ncell; ++c) cell_start[c + 1] += cell_start[c];
+  for (int i = 0; i < n; ++i) binned[cell_start[co[i]]++] = {x[2 * i], x[2 * i + 1], r[i], i};
+  for (int c = ncell; c > 0; --c) cell_start[c] = cell_start[c - 1];  // the scatter advanced each start to its end
+  cell_start[0] = 0;
+
+  // The search of particle i: its 3 x 3 block of cells, as three contiguous runs of `binned`.
+  const int* cs = cell_start.data();
+  const Binned* bp = binned.data();
+  auto search = [&](int i, auto&& emit) {
+    const int c = co[i], cy = c / nx, cx = c - cy * nx;
+    const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx - 1);
+    const int y0 = std::max(cy - 1, 0), y1 = std::min(cy + 1, ny - 1);
+    const double xi = x[2 * i], yi = x[2 * i + 1], ri = r[i];
+    for (int yy = y0; yy <= y1; ++yy) {
+      const int e = cs[yy * nx + x1 + 1];
+      for (int k = cs[yy * nx + x0]; k < e; ++k) {
+        const Binned& p = bp[k];
+        if (within_cutoff(xi, yi, ri, p.x, p.y, p.r, delta, skin) && p.id != i) emit(p.id);
+      }
+    }
+  };
+
+  // Count, prefix sum, fill: each row is written by the thread that owns particle i, then sorted.
+  int* count = start_.data() + 1;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    int m = 0;
+    search(i, [&m](int) { ++m; });
+    count[i] = m;
+  }
+  prefix_sum(start_, "CandidateList::build");
+  index_.resize(start_[n]);
+  const int* st = start_.data();
+  int* idx = index_.data();
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    int* row = idx + st[i];
+    int m = 0;
+    search(i, [row, &m](int j) { row[m++] = j; });
+    sort_small(row, m);
+  }
+}
+
+bool CandidateList::needs_rebuild(const std::vector<double>& x) const {
+  if (builds_ == 0 || x.size() != x_at_build_.size()) return true;
+  // Strictly more than skin/2: two particles each within skin/2 of their build positions cannot
+  // have closed a gap of more than skin, so every pair now touching was a candidate.
+  const double lim2 = 0.25 * skin_ * skin_;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(x.size() / 2);
+  const double* a = x.data();
+  const double* b = x_at_build_.data();
+  bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (n > 50000)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const double dx = a[2 * i] - b[2 * i], dy = a[2 * i + 1] - b[2 * i + 1];
+    moved = moved || !(dx * dx + dy * dy <= lim2);  // NaN counts as moved
+  }
+  return moved;
+}
+
+void brute_force_candidates(const std::vector<double>& x, const std::vector<double>& r, double delta, double skin,
+                            std::vector<int>& start, std::vector<int>& index) {
+  check_sizes(x, r, "brute_force_candidates");
+  const int n = static_cast<int>(r.size());
+  start.assign(n + 1, 0);
+  index.clear();
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j)
+      if (j != i && within_cutoff(x[2 * i], x[2 * i + 1], r[i], x[2 * j], x[2 * j + 1], r[j], delta, skin))
+        index.push_back(j);
+    start[i + 1] = static_cast<int>(index.size());
+  }
+}
+
+namespace {
+int rows_of(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r, const char* who) {
+  check_sizes(x, r, who);
+  const std::size_t rows = cand.start().empty() ? 0 : cand.start().size() - 1;
+  if (rows != r.size())
+    throw std::invalid_argument(std::string(who) + ": candidate list has " + std::to_string(rows) + " rows for " +
+                                std::to_string(r.size()) + " particles");
+  return static_cast<int>(rows);
+}
+}  // namespace
+
+void build_touching_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
+                          double delta, ContactLists& out) {
+  const int n = rows_of(cand, x, r, "build_touching_lists");
+  const int* cs = cand.start().data();
+  const int* ci = cand.index().data();
+  const double* xp = x.data();
+  const double* rp = r.data();
+  out.start.resize(n + 1);
+  out.start[0] = 0;
+  int* count = out.start.data() + 1;
+  // Count, prefix sum, fill. The test is a few flops, cheaper to repeat than to buffer; rows stay
+  // in candidate order (increasing index), and the test is symmetric, so the lists are too.
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    int m = 0;
+    for (int c = cs[i]; c < cs[i + 1]; ++c) m += touching(xp, rp, i, ci[c], delta);
+    count[i] = m;
+  }
+  prefix_sum(out.start, "build_touching_lists");
+  out.nbr.resize(out.start[n]);
+  const int* st = out.start.data();
+  int* nb = out.nbr.data();
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    int* row = nb + st[i];
+    for (int c = cs[i]; c < cs[i + 1]; ++c)
+      if (touching(xp, rp, i, ci[c], delta)) *row++ = ci[c];
+  }
+}
+
+void build_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
+                         double delta, ContactLists& out) {
+  const int n = rows_of(cand, x, r, "build_contact_lists");
+  const int* cs = cand.start().data();
+  const int* ci = cand.index().data();
+  const double* xp = x.data();
+  const double* rp = r.data();
+  out.start.resize(n + 1);
+  out.start[0] = 0;
+  if (n == 0) {
+    out.nbr.clear();
+    return;
+  }
+  // Fixed 12-slot rows (kMaxKept), kept per calling thread and reused: no allocation in steady state.
+  // Only raw pointers enter the parallel region: naming a thread_local there would reach each
+  // worker's own copy.
+  static thread_local std::vector<int> slots_tl;
+  if (slots_tl.size() < static_cast<std::size_t>(n) * kMaxKept) slots_tl.resize(static_cast<std::size_t>(n) * kMaxKept);
+  int* slots = slots_tl.data();
+  int* count = out.start.data() + 1;
+#pragma omp parallel
+  {
+    // Each worker's neighbour buffer, grown to the longest row it has seen and then reused.
+    static thread_local std::vector<Nbr> buf;
+#pragma omp for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      const int m = cs[i + 1] - cs[i];
+      if (buf.size() < static_cast<std::size_t>(m)) buf.resize(m);
+      count[i] = contacts_of(i, ci + cs[i], m, xp, rp, delta, buf.data(), slots + static_cast<std::size_t>(i) * kMaxKept);
+    }
+  }
+  prefix_sum(out.start, "build_contact_lists");
+  out.nbr.resize(out.start[n]);
+  const int* st = out.start.data();
+  int* nb = out.nbr.data();
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) std::copy(slots + static_cast<std::size_t>(i) * kMaxKept,
+                                        slots + static_cast<std::size_t>(i) * kMaxKept + (st[i + 1] - st[i]), nb + st[i]);
+}
+
+}  // namespace cdem::pcmm
