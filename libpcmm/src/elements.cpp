@@ -65,30 +65,39 @@ bool gap_below_180(const double* x, int a, int b, int c) {
   return abx * acy - aby * acx > 0;
 }
 
+namespace {
+// Size of the largest clique within the vertex set P (a bitmask) of a graph given by adjacency
+// masks: branch on the lowest vertex (in it, or not), pruned by the bound |P| <= best.
+int max_clique(std::uint32_t P, const std::uint32_t* adj, int best_so_far) {
+  if (P == 0) return 0;
+  if (std::popcount(P) <= best_so_far) return 0;  // cannot beat what is known
+  const int v = std::countr_zero(P);
+  const int with = 1 + max_clique(P & adj[v], adj, std::max(0, best_so_far - 1));
+  const int without = max_clique(P & ~(1u << v), adj, std::max(best_so_far, with));
+  return std::max(with, without);
+}
+}  // namespace
+
 int clique_size(const ContactLists& t, int a, int b, int c) {
-  // Common touching neighbours of a, b and c (rows are sorted by index).
-  int common[16], nc = 0;
-  for (int k = t.start[a]; k < t.start[a + 1] && nc < 16; ++k) {
+  // Common touching neighbours of a, b and c (rows are sorted by index). A pile-up can give many;
+  // the first 32 by index are kept, far more than any packing of discs lets touch three others.
+  constexpr int kMax = 32;
+  int common[kMax], nc = 0;
+  for (int k = t.start[a]; k < t.start[a + 1] && nc < kMax; ++k) {
     const int j = t.nbr[k];
     if (j == b || j == c) continue;
     if (std::binary_search(t.nbr.begin() + t.start[b], t.nbr.begin() + t.start[b + 1], j) &&
         std::binary_search(t.nbr.begin() + t.start[c], t.nbr.begin() + t.start[c + 1], j))
       common[nc++] = j;
   }
-  // The largest mutually touching subset of them, by enumeration (nc is 0 to 3 in practice).
-  int best = 0;
-  for (unsigned mask = 1; mask < (1u << nc); ++mask) {
-    const int size = std::popcount(mask);
-    if (size <= best) continue;
-    bool clique = true;
-    for (int i = 0; i < nc && clique; ++i)
-      for (int j = i + 1; j < nc && clique; ++j)
-        if ((mask >> i & 1u) && (mask >> j & 1u))
-          clique = std::binary_search(t.nbr.begin() + t.start[common[i]], t.nbr.begin() + t.start[common[i] + 1],
-                                      common[j]);
-    if (clique) best = size;
-  }
-  return 3 + best;
+  if (nc == 0) return 3;
+  std::uint32_t adj[kMax] = {};
+  for (int i = 0; i < nc; ++i)
+    for (int j = i + 1; j < nc; ++j)
+      if (std::binary_search(t.nbr.begin() + t.start[common[i]], t.nbr.begin() + t.start[common[i] + 1], common[j]))
+        adj[i] |= 1u << j, adj[j] |= 1u << i;
+  const std::uint32_t all = nc == 32 ? 0xffffffffu : (1u << nc) - 1;
+  return 3 + max_clique(all, adj, 0);
 }
 
 bool ElementSystem::update(const std::vector<double>& xs, const std::vector<double>& rs, const ContactLists& contacts,

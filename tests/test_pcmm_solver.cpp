@@ -1,0 +1,236 @@
+// The PCMM particle solver (METHOD.md 1-5): patch test on the lattices, conservation through
+// element deletion and creation, the exact skip of unchanged hosts, and determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "cdem/fem/parallel.hpp"
+#include "cdem/fem/scheduler.hpp"
+#include "cdem/pcmm/particle_solver.hpp"
+#include "test_support.hpp"
+
+using namespace cdem;
+using namespace cdem::pcmm;
+
+namespace {
+
+// Square lattice of touching discs, nx x ny, radius R, from (R, R).
+std::vector<Disc> square(int nx, int ny, double R) {
+  std::vector<Disc> d;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) d.push_back({R + 2 * R * i, R + 2 * R * j, R});
+  return d;
+}
+
+// Staggered rows of touching discs (rows sqrt(3) R apart, odd rows offset by R and one shorter).
+std::vector<Disc> staggered(int nx, int ny, double R) {
+  std::vector<Disc> d;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < (j % 2 ? nx - 1 : nx); ++i)
+      d.push_back({R + 2 * R * i + (j % 2 ? R : 0), R + std::sqrt(3.0) * R * j, R});
+  return d;
+}
+
+bool interior(const ParticleSolver& s, int i, double margin) {
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (int k = 0; k < s.size(); ++k)
+    for (int c = 0; c < 2; ++c) {
+      lo[c] = std::min(lo[c], s.p.x0[2 * k + c]);
+      hi[c] = std::max(hi[c], s.p.x0[2 * k + c]);
+    }
+  for (int c = 0; c < 2; ++c)
+    if (s.p.x0[2 * i + c] < lo[c] + margin || s.p.x0[2 * i + c] > hi[c] - margin) return false;
+  return true;
+}
+
+// One element update under the affine velocity v = A x from zero stress.
+void affine_step(ParticleSolver& s, double dt) {
+  const double A[2][2] = {{2e-4, -3e-4}, {1e-4, -5e-4}};
+  for (int i = 0; i < s.size(); ++i)
+    for (int c = 0; c < 2; ++c) s.p.v[2 * i + c] = A[c][0] * s.p.x[2 * i] + A[c][1] * s.p.x[2 * i + 1];
+  StepInfo st;
+  st.dt = dt;
+  s.internal_forces(st);
+}
+
+Stress affine_stress(const Material& m, double dt) {
+  const double exx = 2e-4 * dt, eyy = -5e-4 * dt, exy = 0.5 * (-3e-4 + 1e-4) * dt, lam = m.K - 2 * m.G / 3;
+  return {2 * m.G * exx + lam * (exx + eyy), 2 * m.G * eyy + lam * (exx + eyy), 2 * m.G * exy, lam * (exx + eyy)};
+}
+
+void expect_patch(ParticleSolver& s, double R) {
+  affine_step(s, 1e-3);
+  const Stress want = affine_stress(s.material(), 1e-3);
+  const double scale = std::abs(want.xx) + std::abs(want.yy) + std::abs(want.xy);
+  ASSERT_GT(s.elements().size(), 0);
+  // Every element gets the exact stress (the CST is exact for an affine field), and so does
+  // every particle (the mean of exact stresses). Round-off only: 1e-10 relative.
+  for (const Stress& e : s.element_stress()) {
+    EXPECT_NEAR(e.xx, want.xx, 1e-10 * scale);
+    EXPECT_NEAR(e.yy, want.yy, 1e-10 * scale);
+    EXPECT_NEAR(e.xy, want.xy, 1e-10 * scale);
+  }
+  // Interior particles: zero residual force, because the superposed element system covers each
+  // point with total weight 1 (sum of 1/N), so the uniform stress is in equilibrium.
+  const double fscale = scale * 2 * R;
+  int checked = 0;
+  for (int i = 0; i < s.size(); ++i) {
+    if (!interior(s, i, 2.5 * R)) continue;
+    ++checked;
+    EXPECT_NEAR(s.f_int[2 * i], 0.0, 1e-10 * fscale) << s.particle_name(i);
+    EXPECT_NEAR(s.f_int[2 * i + 1], 0.0, 1e-10 * fscale) << s.particle_name(i);
+  }
+  EXPECT_GT(checked, 10);
+}
+
+}  // namespace
+
+// Regular packing, delta = R (the paper's case A choice): diagonals touch, so every cell is a
+// 4-cluster: 8 elements of N = 4.
+TEST(PcmmSolver, PatchTestOnRegularPacking) {
+  ParticleSolver s("patch", test::rock(), square(10, 8, 0.5), 0.5, 0.1);
+  s.finalize();
+  for (int n : s.elements().n()) EXPECT_EQ(n, 4);
+  expect_patch(s, 0.5);
+}
+
+// Cross packing, small delta (case A: 0.01 m): equilateral 3-clusters, N = 3.
+TEST(PcmmSolver, PatchTestOnCrossPacking) {
+  ParticleSolver s("patch", test::rock(), staggered(10, 9, 0.5), 0.01, 0.1);
+  s.finalize();
+  for (int n : s.elements().n()) EXPECT_EQ(n, 3);
+  expect_patch(s, 0.5);
+}
+
+// Masses from the element system (P5): on the regular lattice an interior particle's share is a
+// full cell, rho (2R)^2, and the total is the area the elements cover.
+TEST(PcmmSolver, MassesFromTheInitialElementSystem) {
+  const double R = 0.5;
+  ParticleSolver s("m", test::rock(), square(10, 8, R), R, 0.1);
+  s.finalize();
+  const double rho = s.material().rho;
+  double total = 0;
+  for (int i = 0; i < s.size(); ++i) {
+    total += s.p.mass[i];
+    if (interior(s, i, 1.5 * R)) {
+      EXPECT_NEAR(s.p.mass[i], rho * 4 * R * R, 1e-9 * rho);
+    }
+  }
+  EXPECT_NEAR(total, rho * (9 * 2 * R) * (7 * 2 * R), 1e-9 * total);  // the union of the cells
+}
+
+namespace {
+// A soft column on a fixed base that collapses under its own weight: large deformation, many
+// contacts and elements lost and made. `full` selects the from-scratch element path.
+struct Collapse {
+  ParticleSolver s;
+  Scheduler sch;
+  long element_changes = 0;
+  Collapse(bool full, int threads)
+      : s("column", [] {
+          Material m = test::rock(MaterialModel::mohr_coulomb);
+          m.K = bulk_modulus(2e6, 0.3), m.G = shear_modulus(2e6, 0.3), m.rho = 2000;
+          m.C = 2e3, m.T = 0, m.phi_deg = 20;
+          m.finalize();
+          return m;
+        }(), square(12, 30, 0.05), 0.05, 0.01) {
+    set_threads(threads);
+    s.set_full_rebuild(full);
+    s.set_gravity(0, -9.81);
+    for (int i = 0; i < s.size(); ++i) {
+      if (s.p.x0[2 * i + 1] < 0.06) s.fix(i, 0), s.fix(i, 1);
+    }
+    s.finalize();
+    sch.add(&s);
+  }
+  void run(long steps) {
+    RunControl rc;
+    rc.t_end = 1e9;
+    rc.max_steps = steps;
+    rc.energy_guard = 0;  // this test compares paths; the ledger is not its subject
+    auto last = s.elements().keys();
+    sch.add_observer([&](const StepInfo&, const RunResult&) {
+      if (s.elements().keys() != last) ++element_changes, last = s.elements().keys();
+    });
+    sch.run(rc);
+    set_threads(0);
+  }
+};
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+}  // namespace
+
+// DESIGN.md: the incremental element update (only hosts whose contact list changed, plus the
+// gaps that failed) must equal the from-scratch update every step. 2000 steps of a collapse,
+// each way: identical element sets and identical particle state, bit for bit.
+TEST(PcmmSolver, ExactSkipEqualsFullRebuild) {
+  Collapse skip(false, 2), full(true, 2);
+  skip.run(2000);
+  full.run(2000);
+  RecordProperty("element_changes", std::to_string(skip.element_changes));
+  EXPECT_GT(skip.element_changes, 20);  // the topology really changed
+  EXPECT_EQ(skip.s.elements().keys(), full.s.elements().keys());
+  EXPECT_EQ(skip.s.elements().n(), full.s.elements().n());
+  EXPECT_TRUE(same_bits(skip.s.p.x, full.s.p.x));
+  EXPECT_TRUE(same_bits(skip.s.p.v, full.s.p.v));
+  std::vector<double> a, b;
+  for (const auto& t : skip.s.p.stress) a.insert(a.end(), {t.xx, t.yy, t.xy, t.zz});
+  for (const auto& t : full.s.p.stress) b.insert(b.end(), {t.xx, t.yy, t.xy, t.zz});
+  EXPECT_TRUE(same_bits(a, b));
+  // The column did collapse: its top came down by more than a particle diameter.
+  double ytop = 0;
+  for (int i = 0; i < skip.s.size(); ++i) ytop = std::max(ytop, skip.s.p.x[2 * i + 1]);
+  EXPECT_LT(ytop, 2.95 - 0.1);
+}
+
+// Forces are gathered, not scattered: 1 and 2 threads give the same bits.
+TEST(PcmmSolver, OneAndTwoThreadsGiveIdenticalResults) {
+  Collapse one(false, 1), two(false, 2);
+  one.run(500);
+  two.run(500);
+  EXPECT_TRUE(same_bits(one.s.p.x, two.s.p.x));
+  EXPECT_TRUE(same_bits(one.s.p.v, two.s.p.v));
+}
+
+// Elements come and go, but forces come in balanced sets (each element's corner forces sum to
+// zero), so a free body's linear momentum stays at its initial value to round-off, and mass is
+// constant. A free block is sheared hard so that its elements change.
+TEST(PcmmSolver, MomentumAndMassConservedThroughDeletionAndCreation) {
+  Material m = test::rock();
+  m.K = bulk_modulus(1e4, 0.25), m.G = shear_modulus(1e4, 0.25);  // soft: strains of order 1
+  ParticleSolver s("block", m, square(12, 12, 0.05), 0.05, 0.01);
+  s.finalize();
+  for (int i = 0; i < s.size(); ++i) {
+    s.p.v[2 * i] = 2.0 * (s.p.x0[2 * i + 1] - 0.6) + 0.3;  // shear plus a drift
+    s.p.v[2 * i + 1] = -0.7 * std::sin(9.0 * s.p.x0[2 * i]);
+  }
+  const auto p0 = s.momentum();
+  double scale = 0, mass0 = 0;
+  for (int i = 0; i < s.size(); ++i) {
+    scale += s.p.mass[i] * (std::abs(s.p.v[2 * i]) + std::abs(s.p.v[2 * i + 1]));
+    mass0 += s.p.mass[i];
+  }
+  Scheduler sch;
+  sch.add(&s);
+  long changes = 0;
+  auto last = s.elements().keys();
+  sch.add_observer([&](const StepInfo&, const RunResult&) {
+    if (s.elements().keys() != last) ++changes, last = s.elements().keys();
+  });
+  RunControl rc;
+  rc.t_end = 1e9;
+  rc.max_steps = 1000;
+  rc.energy_guard = 0;
+  sch.run(rc);
+  const auto p1 = s.momentum();
+  RecordProperty("element_changes", std::to_string(changes));
+  EXPECT_GT(changes, 5);
+  EXPECT_NEAR(p1[0], p0[0], 1e-12 * scale);
+  EXPECT_NEAR(p1[1], p0[1], 1e-12 * scale);
+  double mass1 = 0;
+  for (double mm : s.p.mass) mass1 += mm;
+  EXPECT_EQ(mass1, mass0);
+}
