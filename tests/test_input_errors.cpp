@@ -597,9 +597,12 @@ TEST(InputErrors, OptionThreadsZero) {
   EXPECT_MESSAGE(options_error({"--threads", "0"}), "--threads", "'0'");
 }
 
-// Rule: --model regular is not available yet, and is rejected naming the model.
+// Rule: a --model the scene does not define is rejected, naming the model and the ones it has.
 TEST(InputErrors, OptionModelNotAvailable) {
-  EXPECT_MESSAGE(options_error({"--model", "regular"}), "--model", "'regular'", "not available");
+  cdem::CaseOptions o;
+  o.model = "hexagonal";
+  const std::string msg = input_error([&] { cdem::CaseRun run(o, cdem::parse_scene(wave_bar(), "bad.json")); });
+  EXPECT_MESSAGE(msg, "--model", "'hexagonal'", "not available", "bad.json", "models: fem");
 }
 
 // Rule: an option missing its value (--out at the end) is rejected, naming the option.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "cdem/fem/errors.hpp"
 #include "cdem/fem/parallel.hpp"
 #include "cdem/fem/scheduler.hpp"
 #include "cdem/pcmm/particle_solver.hpp"
@@ -233,4 +234,52 @@ TEST(PcmmSolver, MomentumAndMassConservedThroughDeletionAndCreation) {
   double mass1 = 0;
   for (double mm : s.p.mass) mass1 += mm;
   EXPECT_EQ(mass1, mass0);
+}
+
+namespace {
+// An elastic column of particles on a fixed base, under gravity, with local damping: case A in
+// miniature. Returns the run's result; throws InstabilityError if a guard stops it.
+RunResult settle(StressMemory memory, ParticleSolver& s) {
+  s.set_stress_memory(memory);
+  s.set_gravity(0, -9.81);
+  s.set_local_damping(0.8);
+  for (int i = 0; i < s.size(); ++i) {
+    if (s.p.x0[2 * i + 1] < 0.6) s.fix(i, 0), s.fix(i, 1);
+  }
+  s.finalize();
+  Scheduler sch;
+  sch.add(&s);
+  RunControl rc;
+  rc.t_end = 1e9;
+  rc.max_steps = 3000;
+  rc.equilibrium_ratio = 1e-5;
+  return sch.run(rc);
+}
+}  // namespace
+
+// The choice of StressMemory::elements, measured: with P11 as printed (each element's old stress
+// the mean of its particles') the column cannot hold its own weight, because the mean forgets
+// short-wavelength deformation and those modes grow; the energy guard stops it. With each
+// element remembering its own stress the same column settles, and the stress at mid-height is
+// rho g (H - y) (the 1D closed form; 5% for the lattice's discreteness and the fixed base).
+TEST(PcmmSolver, ParticleMeanStressLosesTheColumnElementMemoryHoldsIt) {
+  {
+    ParticleSolver s("column", test::rock(), square(10, 10, 0.5), 0.5, 0.1);
+    EXPECT_THROW(settle(StressMemory::particles, s), InstabilityError);
+  }
+  ParticleSolver s("column", test::rock(), square(10, 10, 0.5), 0.5, 0.1);
+  const RunResult r = settle(StressMemory::elements, s);
+  EXPECT_TRUE(r.reached_equilibrium);
+  // Particles at y = 4.5 (row 4): the weight above them is rho g (9.5 - 4.5) on the lattice's
+  // 0.5 .. 9.5 span.
+  double syy = 0;
+  int count = 0;
+  for (int i = 0; i < s.size(); ++i)
+    if (std::abs(s.p.x0[2 * i + 1] - 4.5) < 1e-9 && s.p.x0[2 * i] > 2 && s.p.x0[2 * i] < 8) {
+      syy += s.p.stress[i].yy;
+      ++count;
+    }
+  ASSERT_GT(count, 0);
+  const double want = -s.material().rho * 9.81 * 5.0;
+  EXPECT_NEAR(syy / count, want, 0.05 * std::abs(want));
 }

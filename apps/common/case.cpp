@@ -16,6 +16,8 @@
 #include "cdem/fem/errors.hpp"
 #include "cdem/fem/parallel.hpp"
 #include "cdem/fem/vtk_io.hpp"
+#include "cdem/pcmm/particle_builder.hpp"
+#include "cdem/pcmm/particle_monitors.hpp"
 
 namespace fs = std::filesystem;
 
@@ -51,10 +53,10 @@ CaseOptions parse_case_options(const std::string& name, int argc, char** argv) {
     else if (a == "--no-plot") o.plot = false;
     else if (a == "--help" || a == "-h") {
       std::cout << "usage: " << name
-                << " [--out DIR] [--scene FILE] [--model fem] [--level K] [--threads N] [--quick] [--no-plot]\n"
+                << " [--out DIR] [--scene FILE] [--model fem|regular|cross|random] [--level K] [--threads N] [--quick] [--no-plot]\n"
                    "  --out DIR     output folder (default out/" << name << ")\n"
                    "  --scene FILE  scene file (default scenes/" << name << ".json)\n"
-                   "  --model NAME  fem (the PCMM models come with libpcmm)\n"
+                   "  --model NAME  fem (blocks), or a PCMM particle model of the scene's \"models\"\n"
                    "  --level K     refinement: each level halves the cell size (default 0)\n"
                    "  --threads N   OpenMP threads\n"
                    "  --quick       a short run (the scene's time.quick_t_end), for CI\n"
@@ -64,8 +66,6 @@ CaseOptions parse_case_options(const std::string& name, int argc, char** argv) {
       throw InputError("unknown option '" + a + "' (see --help)");
     }
   }
-  if (o.model != "fem")
-    throw InputError("--model '" + o.model + "' is not available: this build has the fem model only");
   return o;
 }
 
@@ -73,9 +73,25 @@ CaseRun::CaseRun(CaseOptions opt) : CaseRun(opt, load_scene(opt.scene)) {}
 
 CaseRun::CaseRun(CaseOptions opt, Scene scene) : opt_(std::move(opt)), scene_(std::move(scene)) {
   set_threads(opt_.threads);
-  build_blocks(scene_, opt_.level, blocks_);
-  monitors_ = std::make_unique<BlockMonitors>(scene_, blocks_);
-  scheduler_.add(&blocks_);
+  if (opt_.model == "fem") {
+    build_blocks(scene_, opt_.level, blocks_);
+    monitors_ = std::make_unique<BlockMonitors>(scene_, blocks_);
+    scheduler_.add(&blocks_);
+  } else {
+    const auto it = scene_.models.find(opt_.model);
+    if (it == scene_.models.end()) {
+      std::string known = "fem";
+      for (const auto& [name, m] : scene_.models) known += ", " + name;
+      throw InputError("--model '" + opt_.model + "' is not available for " + scene_.file + " (models: " + known + ")");
+    }
+    const ParticleModelSpec& m = it->second;
+    if (scene_.blocks.size() != 1)
+      throw InputError(scene_.file + ": a particle model replaces the scene's one block; scenes with more blocks "
+                       "need the coupling layer");
+    particles_ = pcmm::build_particles(scene_, m, opt_.level);
+    monitors_ = std::make_unique<pcmm::ParticleMonitors>(scene_, *particles_);
+    scheduler_.add(particles_.get());
+  }
   t_end_ = opt_.quick ? std::min(scene_.quick_t_end, scene_.time.t_end) : scene_.time.t_end;
 }
 
@@ -85,9 +101,9 @@ double peak_rss_mb() {
   getrusage(RUSAGE_SELF, &u);
   return u.ru_maxrss / 1024.0;  // ru_maxrss is in KiB on Linux
 }
-std::string frame_name(int k) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "blocks_%05d.vtu", k);
+std::string frame_name(const char* what, int k) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s_%05d.vtu", what, k);
   return buf;
 }
 }  // namespace
@@ -104,11 +120,12 @@ void CaseRun::run() {
   rc.t_end = t_end_;
   rc.progress = isatty(STDERR_FILENO) && !std::getenv("CI");
 
-  PvdSeries pvd(opt_.out + "/blocks.pvd");
+  PvdSeries pvd(opt_.out + (particles_ ? "/particles.pvd" : "/blocks.pvd"));
   int frame = 0;
   auto write_frame = [&](double t) {
-    const std::string f = frame_name(frame++);
-    write_block_frame(opt_.out + "/" + f, blocks_);
+    const std::string f = frame_name(particles_ ? "particles" : "blocks", frame++);
+    if (particles_) pcmm::write_particle_frame(opt_.out + "/" + f, *particles_);
+    else write_block_frame(opt_.out + "/" + f, blocks_);
     pvd.add(t, f);
     pvd.write();
   };
@@ -136,6 +153,7 @@ void CaseRun::run() {
   monitors_->write_csv(opt_.out + "/monitors.csv");
   if (monitors_->has_profile()) monitors_->write_profile_csv(opt_.out + "/profile.csv");
   const EnergyLedger l = scheduler_.ledger();
+  const long elements = blocks_.num_elements() + (particles_ ? particles_->elements().size() : 0);
   summary_ = {
       {"case", opt_.name},
       {"scene", scene_.name},
@@ -150,10 +168,11 @@ void CaseRun::run() {
       {"dt_limited_by", result_.dt_limited_by},
       {"equilibrium_ratio", result_.equilibrium_ratio},
       {"nodes", blocks_.num_nodes()},
-      {"particles", 0},
-      {"elements", blocks_.num_elements()},
-      {"contacts", 0},
-      {"element_steps_per_s", wall > 0 ? blocks_.num_elements() * static_cast<double>(result_.steps) / wall : 0.0},
+      {"particles", particles_ ? particles_->size() : 0},
+      {"elements", elements},
+      {"contacts", particles_ ? static_cast<long>(particles_->touching().nbr.size() / 2) : 0L},
+      {"element_steps_per_s", wall > 0 ? elements * static_cast<double>(result_.steps) / wall : 0.0},
+      {"particle_steps_per_s", wall > 0 && particles_ ? particles_->size() * static_cast<double>(result_.steps) / wall : 0.0},
       {"peak_rss_mb", peak_rss_mb()},
       {"energy",
        {{"kinetic", l.kinetic},

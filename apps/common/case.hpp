@@ -11,6 +11,7 @@
 #include "cdem/fem/monitors.hpp"
 #include "cdem/fem/scene.hpp"
 #include "cdem/fem/scheduler.hpp"
+#include "cdem/pcmm/particle_solver.hpp"
 
 namespace cdem {
 
@@ -18,7 +19,7 @@ struct CaseOptions {
   std::string name;    // the case, e.g. "wave_bar"
   std::string out;     // --out DIR (default out/<case>)
   std::string scene;   // --scene FILE (default scenes/<case>.json)
-  std::string model = "fem";
+  std::string model = "fem";  // fem, or a particle model of the scene (regular, cross, random)
   int level = 0;       // --level K: each level halves the cell size
   int threads = 0;     // --threads N (0: OpenMP's default)
   bool quick = false;  // --quick: a short run for CI
@@ -48,7 +49,8 @@ class CaseRun {
   const CaseOptions& options() const { return opt_; }
   const Scene& scene() const { return scene_; }
   BlockSolver& blocks() { return blocks_; }
-  const BlockMonitors& monitors() const { return *monitors_; }
+  const pcmm::ParticleSolver* particles() const { return particles_.get(); }
+  const Monitors& monitors() const { return *monitors_; }
   const RunResult& result() const { return result_; }
   const nlohmann::json& summary() const { return summary_; }
   double t_end() const { return t_end_; }
@@ -57,8 +59,9 @@ class CaseRun {
   CaseOptions opt_;
   Scene scene_;
   BlockSolver blocks_;
+  std::unique_ptr<pcmm::ParticleSolver> particles_;
   Scheduler scheduler_;
-  std::unique_ptr<BlockMonitors> monitors_;
+  std::unique_ptr<Monitors> monitors_;
   RunResult result_;
   nlohmann::json summary_;
   double t_end_ = 0;

@@ -71,8 +71,7 @@ double point_value(const BlockSolver& b, const MaterialPoint& p, const std::stri
   return v;
 }
 
-BlockMonitors::BlockMonitors(const Scene& scene, const BlockSolver& blocks) : b_(blocks), profile_(scene.profile) {
-  columns_.push_back("t");
+BlockMonitors::BlockMonitors(const Scene& scene, const BlockSolver& blocks) : Monitors(scene.profile), b_(blocks) {
   for (const auto& pm : scene.points) {
     Probe p{locate(blocks, pm.at[0], pm.at[1]), pm.quantities};
     if (p.at.element < 0)
@@ -89,7 +88,7 @@ BlockMonitors::BlockMonitors(const Scene& scene, const BlockSolver& blocks) : b_
   }
   if (profile_.enabled)
     for (int i = 0; i < profile_.n; ++i) {
-      const double y = profile_.y0 + (profile_.y1 - profile_.y0) * i / (profile_.n - 1);
+      const double y = profile_y(i);
       profile_points_.push_back(locate(blocks, profile_.x, y));
       if (profile_points_.back().element < 0)
         throw InputError(scene.file + ": profile point (" + std::to_string(profile_.x) + ", " + std::to_string(y) +
@@ -97,8 +96,15 @@ BlockMonitors::BlockMonitors(const Scene& scene, const BlockSolver& blocks) : b_
     }
 }
 
-void BlockMonitors::sample(double t) {
+void Monitors::sample(double t) {
   std::vector<double> row{t};
+  const std::vector<double> v = values();
+  row.insert(row.end(), v.begin(), v.end());
+  rows_.push_back(std::move(row));
+}
+
+std::vector<double> BlockMonitors::values() const {
+  std::vector<double> row;
   for (const auto& p : probes_)
     for (const auto& q : p.quantities) row.push_back(point_value(b_, p.at, q));
   for (const auto& nodes : reaction_nodes_) {
@@ -108,10 +114,10 @@ void BlockMonitors::sample(double t) {
       for (int c = 0; c < 2; ++c) u[c] += (b_.x[2 * n + c] - b_.x0[2 * n + c]) / nodes.size();
     row.insert(row.end(), {r[0], r[1], u[0], u[1]});
   }
-  rows_.push_back(std::move(row));
+  return row;
 }
 
-std::vector<double> BlockMonitors::series(const std::string& column) const {
+std::vector<double> Monitors::series(const std::string& column) const {
   for (std::size_t c = 0; c < columns_.size(); ++c)
     if (columns_[c] == column) {
       std::vector<double> s;
@@ -121,7 +127,7 @@ std::vector<double> BlockMonitors::series(const std::string& column) const {
   throw std::invalid_argument("no monitor column '" + column + "'");
 }
 
-void BlockMonitors::write_csv(const std::string& path) const {
+void Monitors::write_csv(const std::string& path) const {
   std::ofstream out(path);
   out.precision(10);
   for (std::size_t c = 0; c < columns_.size(); ++c) out << (c ? "," : "") << columns_[c];
@@ -136,14 +142,14 @@ std::vector<ProfileRow> BlockMonitors::profile() const {
   std::vector<ProfileRow> rows;
   for (std::size_t i = 0; i < profile_points_.size(); ++i) {
     const auto& p = profile_points_[i];
-    const double y = profile_.y0 + (profile_.y1 - profile_.y0) * i / (profile_.n - 1);
+    const double y = profile_y(static_cast<int>(i));
     rows.push_back({y, point_value(b_, p, "ux"), point_value(b_, p, "uy"), point_value(b_, p, "sxx"),
                     point_value(b_, p, "syy"), point_value(b_, p, "sxy")});
   }
   return rows;
 }
 
-void BlockMonitors::write_profile_csv(const std::string& path) const {
+void Monitors::write_profile_csv(const std::string& path) const {
   std::ofstream out(path);
   out.precision(10);
   out << "y,ux,uy,sxx,syy,sxy\n";

@@ -138,6 +138,53 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
     s.blocks.push_back(bs);
   }
 
+  if (auto models = root.optional_object("models")) {
+    for (const auto& name : models->keys()) {
+      if (name == "fem") models->fail(name, "is the block model's name; a particle model needs another");
+      Params m = models->named(name);
+      ParticleModelSpec pm;
+      pm.name = name;
+      pm.body = m.text("body");
+      const BlockSpec* body = nullptr;
+      for (const auto& b : s.blocks)
+        if (b.name == pm.body) body = &b;
+      if (!body) m.fail("body", "names no block of the scene: '" + pm.body + "'");
+      pm.material = m.text("material", body->material);
+      if (!s.materials.count(pm.material)) m.fail("material", "names no material of the scene: '" + pm.material + "'");
+      Params pk = m.object("packing");
+      PackingSpec& k = pm.packing;
+      k.type = pk.choice("type", "", {"regular", "cross", "random", "file"});
+      double rmax = 0;
+      if (k.type == "regular" || k.type == "cross") {
+        k.radius = rmax = pk.number("radius", Range::positive());
+        const auto f = pk.numbers("first", 2);
+        const auto c = pk.numbers("count", 2, Range::closed(1, 1e7));
+        k.first[0] = f[0], k.first[1] = f[1];
+        k.count[0] = static_cast<int>(c[0]), k.count[1] = static_cast<int>(c[1]);
+        if (k.count[0] != c[0] || k.count[1] != c[1]) pk.fail("count", "must be whole numbers");
+      } else if (k.type == "random") {
+        const auto b = pk.numbers("box", 4);
+        for (int i = 0; i < 4; ++i) k.box[i] = b[i];
+        if (!(b[2] > b[0] && b[3] > b[1])) pk.fail("box", "must be [x0, y0, x1, y1] with x1 > x0 and y1 > y0");
+        const auto r = pk.numbers("radius", 2, Range::positive());
+        if (!(r[1] >= r[0])) pk.fail("radius", "must be [rmin, rmax] with rmax >= rmin");
+        k.rmin = r[0], k.rmax = rmax = r[1];
+        k.seed = pk.integer("seed", 1, Range::closed(0, 2e9));
+        k.overlap_tol = pk.number("overlap_tol", 1e-3, Range::half_open(0.0, 0.5));
+      } else {
+        k.file = pk.text("file");
+      }
+      pk.finish();
+      pm.delta = m.number("delta", Range::non_negative());
+      // Default skin: a quarter of the search cutoff's particle part plus delta, so that candidate
+      // lists are rebuilt every few dozen steps of ordinary motion.
+      pm.skin = m.number("skin", 0.25 * (2 * rmax + pm.delta), Range::non_negative());
+      m.finish();
+      s.models[name] = pm;
+    }
+    models->finish();
+  }
+
   for (Params b : root.objects("boundaries")) {
     BoundarySpec bc;
     bc.where = parse_selection(b, s);

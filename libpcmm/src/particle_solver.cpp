@@ -14,12 +14,19 @@ namespace cdem::pcmm {
 
 namespace {
 
+// P11: the mean of an element's three particle stresses.
+Stress particle_mean(const ParticleSet& p, const int t[3]) {
+  const Stress &s0 = p.stress[t[0]], &s1 = p.stress[t[1]], &s2 = p.stress[t[2]];
+  return {(s0.xx + s1.xx + s2.xx) / 3, (s0.yy + s1.yy + s2.yy) / 3, (s0.xy + s1.xy + s2.xy) / 3,
+          (s0.zz + s1.zz + s2.zz) / 3};
+}
+
 // Element update (METHOD.md 5) of PCMM: the old stress is the mean of the three particles'
 // stresses (P11); the corner forces are divided by N (P14). Returns {plastic work, 0}.
 template <MaterialModel M>
 std::array<double, 2> update_pcmm_elements(const ElementSystem& es, const ParticleSet& p, const Material& mat,
-                                           double dt, std::array<double, 6>* force, Stress* stress,
-                                           std::array<double, 3>* deps, double* dgamma) {
+                                           double dt, bool element_memory, std::array<double, 6>* force,
+                                           Stress* stress, std::array<double, 3>* deps, double* dgamma) {
   const auto& keys = es.keys();
   const auto& n = es.n();
   return chunked_reduce<2>(es.size(), [&](int b, int e, std::array<double, 2>& acc) {
@@ -28,9 +35,7 @@ std::array<double, 2> update_pcmm_elements(const ElementSystem& es, const Partic
       double xe[6], ve[6];
       gather_corners(p.x.data(), t, xe);
       gather_corners(p.v.data(), t, ve);
-      const Stress &s0 = p.stress[t[0]], &s1 = p.stress[t[1]], &s2 = p.stress[t[2]];
-      const Stress old{(s0.xx + s1.xx + s2.xx) / 3, (s0.yy + s1.yy + s2.yy) / 3, (s0.xy + s1.xy + s2.xy) / 3,
-                       (s0.zz + s1.zz + s2.zz) / 3};
+      const Stress old = element_memory ? stress[k] : particle_mean(p, t);
       CstResult r;
       const CstGradients g = cst_trial(xe, ve, old, mat, dt, r);
       const double inv_n = 1.0 / n[k];
@@ -100,10 +105,12 @@ void ParticleSolver::update_topology(const StepInfo&) {
   if (cand_.builds() == 0 || cand_.needs_rebuild(p.x)) cand_.build(p.x, p.radius, delta_, skin_);
   build_touching_lists(cand_, p.x, p.radius, delta_, touching_);
   build_contact_lists(cand_, p.x, p.radius, delta_, contacts_);
-  if (elems_.update(p.x, p.radius, contacts_, touching_, rules_, full_) || inc_start_.empty()) rebuild_incidence();
+  const std::vector<ElementSystem::Key> old_keys = elems_.keys();
+  if (elems_.update(p.x, p.radius, contacts_, touching_, rules_, full_) || inc_start_.empty())
+    rebuild_incidence(old_keys);
 }
 
-void ParticleSolver::rebuild_incidence() {
+void ParticleSolver::rebuild_incidence(const std::vector<ElementSystem::Key>& old_keys) {
   const int n = size(), ne = elems_.size();
   const auto& keys = elems_.keys();
   inc_start_.assign(n + 1, 0);
@@ -114,8 +121,18 @@ void ParticleSolver::rebuild_incidence() {
   std::vector<int> fill(inc_start_.begin(), inc_start_.end() - 1);
   for (int e = 0; e < ne; ++e)
     for (int c = 0; c < 3; ++c) inc_[fill[keys[e][c]]++] = 3 * e + c;
+  // Carry each surviving element's stress over (both key lists are sorted: one merge walk); a new
+  // element starts from the mean of its particles' stresses (P11).
+  std::vector<Stress> carried(ne);
+  std::size_t j = 0;
+  for (int e = 0; e < ne; ++e) {
+    while (j < old_keys.size() && old_keys[j] < keys[e]) ++j;
+    const int t[3] = {keys[e][0], keys[e][1], keys[e][2]};
+    carried[e] = (j < old_keys.size() && old_keys[j] == keys[e] && j < elem_stress_.size()) ? elem_stress_[j]
+                                                                                               : particle_mean(p, t);
+  }
+  elem_stress_ = std::move(carried);
   elem_force_.resize(ne);
-  elem_stress_.resize(ne);
   elem_deps_.resize(ne);
   elem_dgamma_.resize(ne);
 }
@@ -146,8 +163,8 @@ void ParticleSolver::clear_forces() {
 void ParticleSolver::internal_forces(const StepInfo& s) {
   std::array<double, 2> r{};
   const auto run = [&]<MaterialModel M>() {
-    r = update_pcmm_elements<M>(elems_, p, mat_, s.dt, elem_force_.data(), elem_stress_.data(), elem_deps_.data(),
-                                elem_dgamma_.data());
+    r = update_pcmm_elements<M>(elems_, p, mat_, s.dt, memory_ == StressMemory::elements, elem_force_.data(),
+                                elem_stress_.data(), elem_deps_.data(), elem_dgamma_.data());
   };
   switch (mat_.model) {
     case MaterialModel::elastic: run.template operator()<MaterialModel::elastic>(); break;

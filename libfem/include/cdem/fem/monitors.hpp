@@ -28,19 +28,39 @@ struct ProfileRow {
   double y, ux, uy, sxx, syy, sxy;
 };
 
-class BlockMonitors {
+// A table of monitor samples: `t`, then one column per monitored quantity. The block and the
+// particle monitors fill it; writing and looking up are shared.
+class Monitors {
  public:
-  BlockMonitors(const Scene& scene, const BlockSolver& blocks);
+  virtual ~Monitors() = default;
   void sample(double t);
   const std::vector<std::string>& columns() const { return columns_; }
   const std::vector<std::vector<double>>& rows() const { return rows_; }
   std::vector<double> series(const std::string& column) const;  // throws if there is no such column
   void write_csv(const std::string& path) const;
-  std::vector<ProfileRow> profile() const;
-  void write_profile_csv(const std::string& path) const;
+  // The vertical line profile at the current state (ProfileSpec), if the scene asks for one.
+  virtual std::vector<ProfileRow> profile() const = 0;
   bool has_profile() const { return profile_.enabled; }
+  void write_profile_csv(const std::string& path) const;
+
+ protected:
+  explicit Monitors(const ProfileSpec& p) : profile_(p) { columns_.push_back("t"); }
+  virtual std::vector<double> values() const = 0;  // one row's values after t
+  double profile_y(int i) const { return profile_.y0 + (profile_.y1 - profile_.y0) * i / (profile_.n - 1); }
+  ProfileSpec profile_;
+  std::vector<std::string> columns_;
 
  private:
+  std::vector<std::vector<double>> rows_;
+};
+
+class BlockMonitors final : public Monitors {
+ public:
+  BlockMonitors(const Scene& scene, const BlockSolver& blocks);
+  std::vector<ProfileRow> profile() const override;
+
+ private:
+  std::vector<double> values() const override;
   const BlockSolver& b_;
   struct Probe {
     MaterialPoint at;
@@ -48,10 +68,7 @@ class BlockMonitors {
   };
   std::vector<Probe> probes_;
   std::vector<std::vector<int>> reaction_nodes_;
-  ProfileSpec profile_;
   std::vector<MaterialPoint> profile_points_;
-  std::vector<std::string> columns_;
-  std::vector<std::vector<double>> rows_;
 };
 
 // The nodes a selection names.

@@ -61,6 +61,30 @@ struct ProfileSpec {     // a vertical line x = const, sampled at n points from 
   int n = 0;
 };
 
+// How a particle set is laid out (libpcmm/packing.hpp): a lattice given by its first centre and
+// counts, a random packing of a box, or a file.
+struct PackingSpec {
+  std::string type;               // regular | cross | random | file
+  double radius = 0;              // regular, cross
+  double first[2] = {0, 0};       // regular, cross: the first centre
+  int count[2] = {0, 0};          // regular: nx, ny; cross: centres in an even row, rows
+  double box[4] = {0, 0, 0, 0};   // random: x0, y0, x1, y1
+  double rmin = 0, rmax = 0;      // random
+  long long seed = 1;             // random
+  double overlap_tol = 1e-3;      // random
+  std::string file;               // file: CSV x,y,r
+};
+
+// A PCMM model of a body (CASES.md: PCMM regular, cross, random): when a run's --model names it,
+// the body's block is replaced by this particle set, and the boundaries, monitors and references
+// that name the body apply to the particles.
+struct ParticleModelSpec {
+  std::string name, body, material;
+  PackingSpec packing;
+  double delta = 0;  // contact search tolerance (P1)
+  double skin = 0;   // candidate lists are built at cutoff + skin
+};
+
 struct Scene {
   std::string name, file;
   std::map<std::string, Material> materials;
@@ -73,6 +97,7 @@ struct Scene {
   std::vector<PointMonitorSpec> points;
   std::vector<ReactionMonitorSpec> reactions;
   ProfileSpec profile;
+  std::map<std::string, ParticleModelSpec> models;  // by model name
   int monitor_samples = 2000;  // rows of monitors.csv over the run, at most
   int frames = 20;             // VTK frames over the run
   nlohmann::json resolved;     // every value used, defaults included

@@ -15,6 +15,18 @@
 
 namespace cdem::pcmm {
 
+// Where an element's "old" stress comes from at the start of its update.
+enum class StressMemory {
+  // P11 as printed: the mean of its three particles' stresses from the last step. Measured to
+  // lose the stiffness of short-wavelength modes: after one step the stress no longer remembers a
+  // single displaced particle (the stresses of the elements around it cancel in its mean), and the
+  // gravity column blows up within 200 steps on every packing.
+  particles,
+  // The element's own stress from the last step while it lives; a new element starts from the
+  // mean of its particles' stresses (P11). Particle stresses are still the means of P16.
+  elements,
+};
+
 class ParticleSolver final : public Solver {
  public:
   // `delta` is the contact search tolerance (P1); candidate lists are built at cutoff + skin.
@@ -29,6 +41,7 @@ class ParticleSolver final : public Solver {
   void prescribe_velocity(int particle, int comp, int function);
   // The reference path of the exact-skip test: examine every host every step.
   void set_full_rebuild(bool full) { full_ = full; }
+  void set_stress_memory(StressMemory m) { memory_ = m; }
   ElementRules& rules() { return rules_; }
   // Builds the first contacts and elements and lumps the masses from them (METHOD.md 4, P5):
   // m_p = sum over the elements holding p of rho S_e / (3 N_e); a particle in no element gets
@@ -66,12 +79,13 @@ class ParticleSolver final : public Solver {
   std::vector<int> dof_function;
 
  private:
-  void rebuild_incidence();
+  void rebuild_incidence(const std::vector<ElementSystem::Key>& old_keys);
   std::string name_;
   Material mat_;
   double delta_, skin_;
   ElementRules rules_;
   bool full_ = false, finalized_ = false;
+  StressMemory memory_ = StressMemory::elements;
   double gravity_[2] = {0, 0};
   double alpha_ = 0;
   CandidateList cand_;

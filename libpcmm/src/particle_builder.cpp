@@ -1,0 +1,92 @@
+#include "cdem/pcmm/particle_builder.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "cdem/fem/errors.hpp"
+#include "cdem/pcmm/packing.hpp"
+
+namespace cdem::pcmm {
+
+std::vector<Disc> build_packing(const PackingSpec& p, const std::string& scene_file) {
+  std::vector<Disc> d;
+  if (p.type == "regular") {
+    d = regular_packing(p.first[0], p.first[1], p.count[0], p.count[1], p.radius);
+  } else if (p.type == "cross") {
+    d = cross_packing(p.first[0], p.first[1], p.count[0], p.count[1], p.radius);
+  } else if (p.type == "random") {
+    d = random_packing(p.box[0], p.box[1], p.box[2] - p.box[0], p.box[3] - p.box[1], p.rmin, p.rmax,
+                       static_cast<std::uint64_t>(p.seed), p.overlap_tol);
+  } else {
+    std::filesystem::path f = p.file;
+    if (f.is_relative()) {
+      const auto beside = std::filesystem::path(scene_file).parent_path() / f;
+      if (std::filesystem::exists(beside)) f = beside;
+    }
+    d = read_particles(f.string());
+  }
+  if (d.empty()) throw InputError(scene_file + ": the " + p.type + " packing holds no particle");
+  const Overlap o = max_overlap(d);
+  if (o.fraction > 0.01)
+    throw InputError(scene_file + ": particles " + std::to_string(o.i) + " and " + std::to_string(o.j) + " of the " +
+                     p.type + " packing overlap by " + std::to_string(100 * o.fraction) + "% of their radii's sum");
+  return d;
+}
+
+std::vector<int> select_particles(const ParticleSolver& ps, const Selection& s) {
+  const auto& x = ps.p.x0;
+  const auto& r = ps.p.radius;
+  std::vector<int> out;
+  const int n = ps.size();
+  if (s.side.empty()) {
+    for (int i = 0; i < n; ++i)
+      if (x[2 * i] >= s.box[0] - s.tol && x[2 * i] <= s.box[2] + s.tol && x[2 * i + 1] >= s.box[1] - s.tol &&
+          x[2 * i + 1] <= s.box[3] + s.tol)
+        out.push_back(i);
+    return out;
+  }
+  const int c = (s.side == "left" || s.side == "right") ? 0 : 1;
+  const bool low = s.side == "left" || s.side == "bottom";
+  double edge = low ? 1e300 : -1e300;
+  for (int i = 0; i < n; ++i) edge = low ? std::min(edge, x[2 * i + c] - r[i]) : std::max(edge, x[2 * i + c] + r[i]);
+  for (int i = 0; i < n; ++i) {
+    const double gap = low ? (x[2 * i + c] - r[i]) - edge : edge - (x[2 * i + c] + r[i]);
+    if (gap <= std::max(s.tol, 0.5 * r[i])) out.push_back(i);
+  }
+  return out;
+}
+
+std::unique_ptr<ParticleSolver> build_particles(const Scene& s, const ParticleModelSpec& m, int level) {
+  if (level != 0)
+    throw InputError(s.file + ": model '" + m.name + "' is defined at level 0 only; --level applies to the fem model");
+  auto ps = std::make_unique<ParticleSolver>(m.body, s.materials.at(m.material), build_packing(m.packing, s.file),
+                                             m.delta, m.skin);
+  std::vector<int> owner(2 * ps->size(), -1);
+  for (std::size_t i = 0; i < s.boundaries.size(); ++i) {
+    const BoundarySpec& bc = s.boundaries[i];
+    if (bc.where.block != m.body) continue;
+    const std::string key = "boundaries[" + std::to_string(i) + "]";
+    if (bc.viscous) throw InputError(s.file + ": key '" + key + "': viscous boundaries on particles are not there yet");
+    const std::vector<int> sel = select_particles(*ps, bc.where);
+    if (sel.empty()) throw InputError(s.file + ": key '" + key + "' selects no particle of model '" + m.name + "'");
+    for (int c = 0; c < 2; ++c) {
+      if (!bc.fix[c] && !bc.velocity[c]) continue;
+      const int f = bc.velocity[c] ? ps->add_velocity_function(*bc.velocity[c]) : -1;
+      for (int pi : sel) {
+        const int o = owner[2 * pi + c];
+        if (o >= 0 && !(bc.fix[c] && s.boundaries[o].fix[c]))
+          throw InputError(s.file + ": key '" + key + "' and 'boundaries[" + std::to_string(o) + "]' both drive the " +
+                           (c ? "y" : "x") + " component of " + ps->particle_name(pi));
+        owner[2 * pi + c] = static_cast<int>(i);
+        if (bc.fix[c]) ps->fix(pi, c);
+        else ps->prescribe_velocity(pi, c, f);
+      }
+    }
+  }
+  ps->set_gravity(s.gravity[0], s.gravity[1]);
+  ps->set_local_damping(s.local_damping);
+  ps->finalize();
+  return ps;
+}
+
+}  // namespace cdem::pcmm

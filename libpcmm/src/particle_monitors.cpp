@@ -1,0 +1,100 @@
+#include "cdem/pcmm/particle_monitors.hpp"
+
+#include <stdexcept>
+
+#include "cdem/fem/errors.hpp"
+#include "cdem/fem/vtk_io.hpp"
+#include "cdem/pcmm/particle_builder.hpp"
+
+namespace cdem::pcmm {
+
+int nearest_particle(const ParticleSolver& p, double x, double y) {
+  int best = -1;
+  double d2 = 1e300;
+  for (int i = 0; i < p.size(); ++i) {
+    const double dx = p.p.x0[2 * i] - x, dy = p.p.x0[2 * i + 1] - y, d = dx * dx + dy * dy;
+    if (d < d2) d2 = d, best = i;
+  }
+  return best;
+}
+
+double particle_value(const ParticleSolver& ps, int i, const std::string& q) {
+  const ParticleSet& p = ps.p;
+  const Stress& s = p.stress[i];
+  if (q == "ux") return p.x[2 * i] - p.x0[2 * i];
+  if (q == "uy") return p.x[2 * i + 1] - p.x0[2 * i + 1];
+  if (q == "vx") return p.v[2 * i];
+  if (q == "vy") return p.v[2 * i + 1];
+  if (q == "sxx") return s.xx;
+  if (q == "syy") return s.yy;
+  if (q == "sxy") return s.xy;
+  if (q == "szz") return s.zz;
+  if (q == "p") return (s.xx + s.yy + s.zz) / 3;
+  if (q == "gamma_p") return p.plastic_strain[i];
+  throw std::invalid_argument("unknown point quantity '" + q + "'");
+}
+
+ParticleMonitors::ParticleMonitors(const Scene& scene, const ParticleSolver& particles)
+    : Monitors(scene.profile), p_(particles) {
+  for (const auto& pm : scene.points) {
+    probes_.push_back({nearest_particle(p_, pm.at[0], pm.at[1]), pm.quantities});
+    for (const auto& q : pm.quantities) columns_.push_back(pm.name + "." + q);
+  }
+  for (const auto& r : scene.reactions) {
+    reaction_sets_.push_back(select_particles(p_, r.where));
+    if (reaction_sets_.back().empty())
+      throw InputError(scene.file + ": reaction monitor '" + r.name + "' selects no particle");
+    for (const char* q : {".rx", ".ry", ".ux", ".uy"}) columns_.push_back(r.name + q);
+  }
+  if (profile_.enabled)
+    for (int i = 0; i < profile_.n; ++i) profile_particles_.push_back(nearest_particle(p_, profile_.x, profile_y(i)));
+}
+
+std::vector<double> ParticleMonitors::values() const {
+  std::vector<double> row;
+  for (const auto& [i, qs] : probes_)
+    for (const auto& q : qs) row.push_back(particle_value(p_, i, q));
+  for (const auto& set : reaction_sets_) {
+    double r[2] = {0, 0}, u[2] = {0, 0};
+    for (int i : set)
+      for (int c = 0; c < 2; ++c) {
+        if (p_.dof[2 * i + c] != DofKind::free) r[c] += p_.reaction_f[2 * i + c];
+        u[c] += (p_.p.x[2 * i + c] - p_.p.x0[2 * i + c]) / set.size();
+      }
+    row.insert(row.end(), {r[0], r[1], u[0], u[1]});
+  }
+  return row;
+}
+
+std::vector<ProfileRow> ParticleMonitors::profile() const {
+  std::vector<ProfileRow> rows;
+  for (std::size_t k = 0; k < profile_particles_.size(); ++k) {
+    const int i = profile_particles_[k];
+    // The particle's own height, not the profile point's: the profile samples particles.
+    rows.push_back({p_.p.x0[2 * i + 1], particle_value(p_, i, "ux"), particle_value(p_, i, "uy"),
+                    particle_value(p_, i, "sxx"), particle_value(p_, i, "syy"), particle_value(p_, i, "sxy")});
+  }
+  return rows;
+}
+
+void write_particle_frame(const std::string& path, const ParticleSolver& ps) {
+  const ParticleSet& p = ps.p;
+  const int n = ps.size();
+  Field disp{"displacement", 2, {}}, vel{"velocity", 2, p.v}, rad{"radius", 1, p.radius}, mass{"mass", 1, p.mass};
+  Field sxx{"sxx", 1, {}}, syy{"syy", 1, {}}, sxy{"sxy", 1, {}}, szz{"szz", 1, {}}, mean{"mean_stress", 1, {}},
+      gam{"plastic_strain", 1, p.plastic_strain}, elems{"elements", 1, std::vector<double>(n, 0.0)};
+  for (int i = 0; i < n; ++i) {
+    disp.values.insert(disp.values.end(), {p.x[2 * i] - p.x0[2 * i], p.x[2 * i + 1] - p.x0[2 * i + 1]});
+    const Stress& s = p.stress[i];
+    sxx.values.push_back(s.xx);
+    syy.values.push_back(s.yy);
+    sxy.values.push_back(s.xy);
+    szz.values.push_back(s.zz);
+    mean.values.push_back((s.xx + s.yy + s.zz) / 3);
+  }
+  for (const auto& k : ps.elements().keys())
+    for (int c = 0; c < 3; ++c) elems.values[k[c]] += 1;
+  write_vtu_points(path, p.x, {disp, vel, rad, mass, sxx, syy, sxy, szz, mean, gam, elems});
+}
+
+}  // namespace cdem::pcmm
