@@ -135,3 +135,23 @@ TEST(Cases, UniaxialCompressionElasticSlopeAndPeakOnBothMeshes) {
     EXPECT_LT(s.at("energy").at("balance_error").get<double>(), 1e-3) << scene;
   }
 }
+
+// Case A with PCMM particles (CASES.md: cross, 389 particles, delta 0.01 m) against the same
+// CHOLMOD reference as the FEM model: the cross lattice's equilateral elements are the FEM cross
+// mesh's, so its error is of the FEM's size (measured 0.29%; the FEM's is 0.23%).
+TEST(Cases, GravityColumnPcmmCross) {
+  const auto s = run_case("gravity_column", "--model cross", "gc_cross");
+  EXPECT_EQ(s.at("particles"), 389);
+  EXPECT_LT(err(s, "uy_rel_l2_ref"), 0.01);
+  EXPECT_LT(s.at("energy").at("balance_error").get<double>(), 0.01);
+}
+
+// Case C with PCMM particles (regular, 1206 particles, delta 5 cm) against the 1D closed form:
+// measured 1.57% (the FEM at the same spacing: 1.98%), so within the FEM's 5% bound.
+TEST(Cases, WaveBarPcmmRegular) {
+  const auto s = run_case("wave_bar", "--model regular", "wb_regular");
+  EXPECT_EQ(s.at("particles"), 1206);
+  EXPECT_LT(err(s, "velocity_rel_l2"), 0.05);
+  EXPECT_LT(err(s, "peak_stress_rel"), 0.02);
+  EXPECT_LT(s.at("energy").at("balance_error").get<double>(), 0.01);
+}
