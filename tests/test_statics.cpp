@@ -24,7 +24,7 @@ TEST(Statics, ExplicitGravityColumnReachesTheCholmodEquilibriumOfTheSameMesh) {
   const Material& m = b.blocks()[0].material;
   std::vector<std::uint8_t> fixed(2 * b.num_nodes(), 0);
   for (int n = 0; n < b.num_nodes(); ++n)
-    for (int c = 0; c < 2; ++c) fixed[2 * n + c] = b.dof[2 * n + c] == DofKind::fixed;
+    for (int c = 0; c < 2; ++c) fixed[2 * n + c] = b.dofs.kind[2 * n + c] == DofKind::fixed;
   const StaticSolution sol =
       solve_static_elastic(TriMesh{b.x0, b.tri}, m.E(), m.nu(), m.rho, {scene.gravity[0], scene.gravity[1]}, fixed);
   double umax = 0, diff = 0;

@@ -28,33 +28,47 @@ TriMesh build_mesh(const MeshSpec& m, int level, const std::string& scene_file) 
   return mesh;
 }
 
-void build_blocks(const Scene& s, int level, BlockSolver& b) {
-  for (const auto& bs : s.blocks) b.add_block(bs.name, build_mesh(bs.mesh, level, s.file), s.materials.at(bs.material));
-  // Which boundary drives each dof, so that two boundaries that disagree on one (fixed by one,
-  // driven by another, or driven by two) are an error rather than the later silently winning.
-  std::vector<int> owner(2 * b.num_nodes(), -1);
+void apply_boundaries(const Scene& s, PointDofs& dofs, const std::function<bool(const BoundarySpec&)>& use,
+                      const std::function<std::vector<int>(const Selection&)>& select,
+                      const std::string& noun, const std::function<std::string(int)>& point_name,
+                      const std::function<void(int, const std::vector<int>&)>& viscous) {
+  // Which boundary drives each dof, so that two boundaries that disagree on one are an error
+  // rather than the later silently winning.
+  std::vector<int> owner(dofs.kind.size(), -1);
   for (std::size_t i = 0; i < s.boundaries.size(); ++i) {
     const BoundarySpec& bc = s.boundaries[i];
+    if (!use(bc)) continue;
     const std::string key = "boundaries[" + std::to_string(i) + "]";
-    const std::vector<int> nodes = select_nodes(b, bc.where);
-    if (nodes.empty()) throw InputError(s.file + ": key '" + key + "' selects no node of block '" + bc.where.block + "'");
+    const std::vector<int> points = select(bc.where);
+    if (points.empty()) throw InputError(s.file + ": key '" + key + "' selects no " + noun + " of '" + bc.where.block + "'");
     for (int c = 0; c < 2; ++c) {
       if (!bc.fix[c] && !bc.velocity[c]) continue;
-      const int f = bc.velocity[c] ? b.add_velocity_function(*bc.velocity[c]) : -1;
-      for (int n : nodes) {
+      const int f = bc.velocity[c] ? dofs.add_function(*bc.velocity[c]) : -1;
+      for (int n : points) {
         const int d = 2 * n + c, o = owner[d];
         const bool both_fix = o >= 0 && bc.fix[c] && s.boundaries[o].fix[c];
         if (o >= 0 && !both_fix)
           throw InputError(s.file + ": key '" + key + "' " + (bc.fix[c] ? "fixes" : "drives") + " the " +
-                           (c ? "y" : "x") + " component of " + b.node_name(n) + ", which 'boundaries[" +
+                           (c ? "y" : "x") + " component of " + point_name(n) + ", which 'boundaries[" +
                            std::to_string(o) + "]' already " + (s.boundaries[o].fix[c] ? "fixes" : "drives"));
         owner[d] = static_cast<int>(i);
-        if (bc.fix[c]) b.fix(n, c);
-        else b.prescribe_velocity(n, c, f);
+        if (bc.fix[c]) dofs.fix(n, c);
+        else dofs.prescribe(n, c, f);
       }
     }
-    if (bc.viscous) b.add_viscous_boundary(block_index(b, bc.where.block), nodes);
+    if (bc.viscous) viscous(static_cast<int>(i), points);
   }
+}
+
+void build_blocks(const Scene& s, int level, BlockSolver& b) {
+  for (const auto& bs : s.blocks) b.add_block(bs.name, build_mesh(bs.mesh, level, s.file), s.materials.at(bs.material));
+  b.dofs.resize(b.num_nodes());
+  apply_boundaries(
+      s, b.dofs, [](const BoundarySpec&) { return true; }, [&](const Selection& w) { return select_nodes(b, w); },
+      "node", [&](int n) { return b.node_name(n); },
+      [&](int i, const std::vector<int>& nodes) {
+        b.add_viscous_boundary(block_index(b, s.boundaries[i].where.block), nodes);
+      });
   b.set_gravity(s.gravity[0], s.gravity[1]);
   b.set_local_damping(s.local_damping);
   b.finalize();

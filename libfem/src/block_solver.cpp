@@ -78,7 +78,7 @@ void BlockSolver::finalize() {
   f_bnd.assign(2 * nn, 0.0);
   f_con.assign(2 * nn, 0.0);
   reaction_f.assign(2 * nn, 0.0);
-  ensure_dofs();
+  dofs.resize(nn);
   if (dashpot_of_node_.empty()) dashpot_of_node_.assign(nn, -1);
   stress.assign(ne, Stress{});
   plastic_strain.assign(ne, 0.0);
@@ -109,27 +109,16 @@ void BlockSolver::finalize() {
   finalized_ = true;
 }
 
-void BlockSolver::ensure_dofs() {
-  if (dof.size() == 2 * mass.size()) return;
-  dof.assign(2 * num_nodes(), DofKind::free);
-  dof_function.assign(2 * num_nodes(), -1);
-}
-
 void BlockSolver::fix(int node, int comp) {
-  ensure_dofs();
-  dof[2 * node + comp] = DofKind::fixed;
-  dof_function[2 * node + comp] = -1;
+  dofs.resize(num_nodes());
+  dofs.fix(node, comp);
 }
 
-int BlockSolver::add_velocity_function(const VelocityFunction& f) {
-  functions_.push_back(f);
-  return static_cast<int>(functions_.size()) - 1;
-}
+int BlockSolver::add_velocity_function(const VelocityFunction& f) { return dofs.add_function(f); }
 
 void BlockSolver::prescribe_velocity(int node, int comp, int function) {
-  ensure_dofs();
-  dof[2 * node + comp] = DofKind::velocity;
-  dof_function[2 * node + comp] = function;
+  dofs.resize(num_nodes());
+  dofs.prescribe(node, comp, function);
 }
 
 void BlockSolver::add_viscous_boundary(int block, const std::vector<int>& nodes) {
@@ -297,8 +286,8 @@ void BlockSolver::boundary_forces(const StepInfo&) {
 
 void BlockSolver::integrate(const StepInfo& s) {
   const PointArrays p{num_nodes(), mass.data(),       x.data(),           v.data(),          f_int.data(),
-                      f_ext.data(), f_con.data(),     f_bnd.data(),       reaction_f.data(), dof.data(),
-                      dof_function.data(), functions_.data(), dashpots_.data(), dashpot_of_node_.data()};
+                      f_ext.data(), f_con.data(),     f_bnd.data(),       reaction_f.data(),
+                      &dofs,        dashpots_.data(), dashpot_of_node_.data()};
   const MotionSums sums = integrate_points(p, s.t, s.dt, alpha_);
   if (sums.bad_point >= 0) throw InstabilityError(non_finite_message(p, s, node_name(sums.bad_point), sums.bad_point));
   external_ += sums.external;
@@ -348,7 +337,7 @@ ForceBalance BlockSolver::force_balance() const {
     for (int c = 0; c < 2; ++c) {
       const int i = 2 * n + c;
       const double f = f_int[i] + f_ext[i] + f_bnd[i] + f_con[i];
-      if (dof[i] == DofKind::free) fb.max_unbalanced = std::max(fb.max_unbalanced, std::abs(f));
+      if (!dofs.driven(i)) fb.max_unbalanced = std::max(fb.max_unbalanced, std::abs(f));
       applied += std::abs(f_int[i]) + std::abs(f_ext[i]);
     }
     sum += 0.5 * applied;
@@ -387,7 +376,7 @@ std::array<double, 2> BlockSolver::reaction(const std::vector<int>& nodes) const
   std::array<double, 2> r{0, 0};
   for (int n : nodes)
     for (int c = 0; c < 2; ++c)
-      if (dof[2 * n + c] != DofKind::free) r[c] += reaction_f[2 * n + c];
+      if (dofs.driven(2 * n + c)) r[c] += reaction_f[2 * n + c];
   return r;
 }
 

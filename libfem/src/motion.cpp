@@ -18,7 +18,7 @@ MotionSums integrate_points(const PointArrays& p, double t, double dt, double al
         const int i = 2 * n + c;
         vo[c] = p.v[i];
         f[c] = p.f_int[i] + p.f_ext[i] + p.f_con[i];
-        switch (p.dof[i]) {
+        switch (p.dofs->kind[i]) {
           case DofKind::free:
             // Local (non-viscous) damping F_d = -alpha |F| sign(v) (METHOD.md 1).
             if (alpha > 0 && vo[c] != 0) fd[c] = -alpha * std::abs(f[c]) * (vo[c] > 0 ? 1.0 : -1.0);
@@ -28,7 +28,7 @@ MotionSums integrate_points(const PointArrays& p, double t, double dt, double al
             vn[c] = 0;
             break;
           default:
-            vn[c] = p.functions[p.dof_function[i]](t_half);
+            vn[c] = p.dofs->functions[p.dofs->function[i]](t_half);
             break;
         }
       }
@@ -43,7 +43,7 @@ MotionSums integrate_points(const PointArrays& p, double t, double dt, double al
         const double cn = d.length * d.rho_cp, cs = d.length * d.rho_cs;
         const double C[2][2] = {{cs + (cn - cs) * d.nx * d.nx, (cn - cs) * d.nx * d.ny},
                                 {(cn - cs) * d.nx * d.ny, cs + (cn - cs) * d.ny * d.ny}};
-        const bool fr[2] = {p.dof[2 * n] == DofKind::free, p.dof[2 * n + 1] == DofKind::free};
+        const bool fr[2] = {!p.dofs->driven(2 * n), !p.dofs->driven(2 * n + 1)};
         double A[2][2], rhs[2];
         for (int c = 0; c < 2; ++c) {
           rhs[c] = m / dt * vo[c] + f[c] + fd[c];
@@ -65,7 +65,7 @@ MotionSums integrate_points(const PointArrays& p, double t, double dt, double al
       for (int c = 0; c < 2; ++c) {
         const int i = 2 * n + c;
         p.f_bnd[i] = fb[c];
-        p.reaction[i] = p.dof[i] == DofKind::free ? 0.0 : m * (vn[c] - vo[c]) / dt - f[c] - fb[c];
+        p.reaction[i] = !p.dofs->driven(i) ? 0.0 : m * (vn[c] - vo[c]) / dt - f[c] - fb[c];
         const double vbar_dt = 0.5 * (vo[c] + vn[c]) * dt;
         acc[0] += (p.f_ext[i] + p.reaction[i]) * vbar_dt;
         acc[1] -= fd[c] * vbar_dt;

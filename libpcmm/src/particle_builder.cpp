@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "cdem/fem/block_builder.hpp"
 #include "cdem/fem/errors.hpp"
 #include "cdem/pcmm/packing.hpp"
 
@@ -61,28 +62,13 @@ std::unique_ptr<ParticleSolver> build_particles(const Scene& s, const ParticleMo
     throw InputError(s.file + ": model '" + m.name + "' is defined at level 0 only; --level applies to the fem model");
   auto ps = std::make_unique<ParticleSolver>(m.body, s.materials.at(m.material), build_packing(m.packing, s.file),
                                              m.delta, m.skin);
-  std::vector<int> owner(2 * ps->size(), -1);
-  for (std::size_t i = 0; i < s.boundaries.size(); ++i) {
-    const BoundarySpec& bc = s.boundaries[i];
-    if (bc.where.block != m.body) continue;
-    const std::string key = "boundaries[" + std::to_string(i) + "]";
-    if (bc.viscous) throw InputError(s.file + ": key '" + key + "': viscous boundaries on particles are not there yet");
-    const std::vector<int> sel = select_particles(*ps, bc.where);
-    if (sel.empty()) throw InputError(s.file + ": key '" + key + "' selects no particle of model '" + m.name + "'");
-    for (int c = 0; c < 2; ++c) {
-      if (!bc.fix[c] && !bc.velocity[c]) continue;
-      const int f = bc.velocity[c] ? ps->add_velocity_function(*bc.velocity[c]) : -1;
-      for (int pi : sel) {
-        const int o = owner[2 * pi + c];
-        if (o >= 0 && !(bc.fix[c] && s.boundaries[o].fix[c]))
-          throw InputError(s.file + ": key '" + key + "' and 'boundaries[" + std::to_string(o) + "]' both drive the " +
-                           (c ? "y" : "x") + " component of " + ps->particle_name(pi));
-        owner[2 * pi + c] = static_cast<int>(i);
-        if (bc.fix[c]) ps->fix(pi, c);
-        else ps->prescribe_velocity(pi, c, f);
-      }
-    }
-  }
+  apply_boundaries(
+      s, ps->dofs, [&](const BoundarySpec& bc) { return bc.where.block == m.body; },
+      [&](const Selection& w) { return select_particles(*ps, w); }, "particle", [&](int i) { return ps->particle_name(i); },
+      [&](int i, const std::vector<int>&) {
+        throw InputError(s.file + ": key 'boundaries[" + std::to_string(i) +
+                         "]': viscous boundaries on particles are not there yet");
+      });
   ps->set_gravity(s.gravity[0], s.gravity[1]);
   ps->set_local_damping(s.local_damping);
   ps->finalize();

@@ -58,7 +58,7 @@ std::vector<double> ParticleMonitors::values() const {
     double r[2] = {0, 0}, u[2] = {0, 0};
     for (int i : set)
       for (int c = 0; c < 2; ++c) {
-        if (p_.dof[2 * i + c] != DofKind::free) r[c] += p_.reaction_f[2 * i + c];
+        if (p_.dofs.driven(2 * i + c)) r[c] += p_.reaction_f[2 * i + c];
         u[c] += (p_.p.x[2 * i + c] - p_.p.x0[2 * i + c]) / set.size();
       }
     row.insert(row.end(), {r[0], r[1], u[0], u[1]});

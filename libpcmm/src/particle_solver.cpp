@@ -61,24 +61,7 @@ ParticleSolver::ParticleSolver(std::string name, const Material& material, const
   mat_.finalize();
   rules_.delta = delta;
   for (const Disc& d : discs) p.add(d);
-  const int n = p.size();
-  dof.assign(2 * n, DofKind::free);
-  dof_function.assign(2 * n, -1);
-}
-
-void ParticleSolver::fix(int i, int comp) {
-  dof[2 * i + comp] = DofKind::fixed;
-  dof_function[2 * i + comp] = -1;
-}
-
-int ParticleSolver::add_velocity_function(const VelocityFunction& f) {
-  functions_.push_back(f);
-  return static_cast<int>(functions_.size()) - 1;
-}
-
-void ParticleSolver::prescribe_velocity(int i, int comp, int function) {
-  dof[2 * i + comp] = DofKind::velocity;
-  dof_function[2 * i + comp] = function;
+  dofs.resize(p.size());
 }
 
 void ParticleSolver::finalize() {
@@ -216,8 +199,8 @@ void ParticleSolver::boundary_forces(const StepInfo&) {
 
 void ParticleSolver::integrate(const StepInfo& s) {
   const PointArrays a{size(),        p.mass.data(),       p.x.data(),        p.v.data(),     f_int.data(),
-                      f_ext.data(),  f_con.data(),        f_bnd.data(),      reaction_f.data(), dof.data(),
-                      dof_function.data(), functions_.data(), nullptr,          no_dashpot_.data()};
+                      f_ext.data(),  f_con.data(),        f_bnd.data(),      reaction_f.data(),
+                      &dofs,         nullptr,             no_dashpot_.data()};
   const MotionSums sums = integrate_points(a, s.t, s.dt, alpha_);
   if (sums.bad_point >= 0) throw InstabilityError(non_finite_message(a, s, particle_name(sums.bad_point), sums.bad_point));
   external_ += sums.external;
@@ -258,7 +241,7 @@ ForceBalance ParticleSolver::force_balance() const {
     for (int c = 0; c < 2; ++c) {
       const int d = 2 * i + c;
       const double f = f_int[d] + f_ext[d] + f_con[d];
-      if (dof[d] == DofKind::free) fb.max_unbalanced = std::max(fb.max_unbalanced, std::abs(f));
+      if (!dofs.driven(d)) fb.max_unbalanced = std::max(fb.max_unbalanced, std::abs(f));
       sum += 0.5 * (std::abs(f_int[d]) + std::abs(f_ext[d]));
     }
   }

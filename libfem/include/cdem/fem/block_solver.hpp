@@ -85,8 +85,7 @@ class BlockSolver final : public Solver {
   std::vector<double> f_con;       // contact forces written by contact sets (phase 4)
   std::vector<double> mass;        // lumped nodal mass
   std::vector<double> reaction_f;  // reaction on driven dofs from the last step
-  std::vector<DofKind> dof;
-  std::vector<int> dof_function;   // velocity function of a driven dof, else -1
+  PointDofs dofs;                  // how each dof is driven
 
   std::vector<std::array<int, 3>> tri;
   std::vector<Stress> stress;               // element stress
@@ -95,9 +94,7 @@ class BlockSolver final : public Solver {
   std::vector<std::array<double, 6>> elem_force;  // per-element nodal forces before the gather
 
  private:
-  void ensure_dofs();  // every dof free until fixed or driven
   std::vector<Block> blocks_;
-  std::vector<VelocityFunction> functions_;
   std::vector<Dashpot> dashpots_;
   std::vector<int> dashpot_of_node_;  // index into dashpots_, or -1
   std::vector<int> node_elem_start_, node_elem_;  // CSR: incidences 3e + corner, in element order

@@ -5,6 +5,7 @@
 // (Lysmer-Kuhlemeyer) dashpots integrated implicitly.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "cdem/fem/boundary.hpp"
 #include "cdem/fem/solver.hpp"
@@ -22,6 +23,34 @@ struct Dashpot {
   double rho_cp, rho_cs;  // impedances of the material
 };
 
+// How each degree of freedom of a set of points is driven (METHOD.md 10): free, fixed, or by a
+// velocity function of time. Shared by block nodes and particles.
+struct PointDofs {
+  std::vector<DofKind> kind;               // 2 per point
+  std::vector<int> function;               // index into functions for a driven dof, else -1
+  std::vector<VelocityFunction> functions;
+
+  // Makes every dof of n points free, unless the table already has that size.
+  void resize(int n) {
+    if (kind.size() == static_cast<std::size_t>(2 * n)) return;
+    kind.assign(2 * n, DofKind::free);
+    function.assign(2 * n, -1);
+  }
+  void fix(int point, int comp) {
+    kind[2 * point + comp] = DofKind::fixed;
+    function[2 * point + comp] = -1;
+  }
+  int add_function(const VelocityFunction& f) {
+    functions.push_back(f);
+    return static_cast<int>(functions.size()) - 1;
+  }
+  void prescribe(int point, int comp, int f) {
+    kind[2 * point + comp] = DofKind::velocity;
+    function[2 * point + comp] = f;
+  }
+  bool driven(int d) const { return kind[d] != DofKind::free; }
+};
+
 // The flat arrays of n points (2 entries per point where a vector). dashpot_of_node[n] indexes
 // dashpots, or is -1.
 struct PointArrays {
@@ -30,9 +59,7 @@ struct PointArrays {
   double *x, *v;
   const double *f_int, *f_ext, *f_con;
   double *f_bnd, *reaction;  // written: viscous boundary force and reaction of driven dofs
-  const DofKind* dof;
-  const int* dof_function;
-  const VelocityFunction* functions;
+  const PointDofs* dofs;
   const Dashpot* dashpots;
   const int* dashpot_of_node;
 };

@@ -36,9 +36,9 @@ class ParticleSolver final : public Solver {
   // --- set-up (before finalize) ---
   void set_gravity(double gx, double gy) { gravity_[0] = gx, gravity_[1] = gy; }
   void set_local_damping(double alpha) { alpha_ = alpha; }
-  void fix(int particle, int comp);
-  int add_velocity_function(const VelocityFunction& f);
-  void prescribe_velocity(int particle, int comp, int function);
+  void fix(int particle, int comp) { dofs.fix(particle, comp); }
+  int add_velocity_function(const VelocityFunction& f) { return dofs.add_function(f); }
+  void prescribe_velocity(int particle, int comp, int function) { dofs.prescribe(particle, comp, function); }
   // The reference path of the exact-skip test: examine every host every step.
   void set_full_rebuild(bool full) { full_ = full; }
   void set_stress_memory(StressMemory m) { memory_ = m; }
@@ -75,8 +75,7 @@ class ParticleSolver final : public Solver {
   // --- state ---
   ParticleSet p;
   std::vector<double> f_int, f_ext, f_con, f_bnd, reaction_f;
-  std::vector<DofKind> dof;
-  std::vector<int> dof_function;
+  PointDofs dofs;
 
  private:
   void rebuild_incidence(const std::vector<ElementSystem::Key>& old_keys);
@@ -98,7 +97,6 @@ class ParticleSolver final : public Solver {
   std::vector<double> elem_dgamma_;
   // Particle -> (3 e + corner) incidences, in element order, for the gather.
   std::vector<int> inc_start_, inc_;
-  std::vector<VelocityFunction> functions_;
   std::vector<int> no_dashpot_;  // particles carry no viscous boundary yet: all -1
   double damping_ = 0, boundary_ = 0, contact_ = 0, external_ = 0, plastic_ = 0;
 };
