@@ -51,7 +51,7 @@ class ElementSystem {
  private:
   std::vector<Key> keys_;
   std::vector<int> n_;
-  ContactLists last_contacts_;
+  ContactLists last_contacts_, last_touching_;
   std::vector<Key> open_gaps_;  // candidate gaps that failed a condition last time, sorted
   long hosts_examined_ = 0;
 };
