@@ -36,7 +36,7 @@ std::vector<Disc> build_packing(const PackingSpec& p, const std::string& scene_f
 
 std::vector<int> select_particles(const ParticleSolver& ps, const Selection& s) {
   const auto& x = ps.p.x0;
-  const auto& r = ps.p.radius;
+  const auto& r = ps.p.radius;  // the tolerance scales with each particle's radius
   std::vector<int> out;
   const int n = ps.size();
   if (s.side.empty()) {
@@ -49,9 +49,9 @@ std::vector<int> select_particles(const ParticleSolver& ps, const Selection& s) 
   const int c = (s.side == "left" || s.side == "right") ? 0 : 1;
   const bool low = s.side == "left" || s.side == "bottom";
   double edge = low ? 1e300 : -1e300;
-  for (int i = 0; i < n; ++i) edge = low ? std::min(edge, x[2 * i + c] - r[i]) : std::max(edge, x[2 * i + c] + r[i]);
+  for (int i = 0; i < n; ++i) edge = low ? std::min(edge, x[2 * i + c]) : std::max(edge, x[2 * i + c]);
   for (int i = 0; i < n; ++i) {
-    const double gap = low ? (x[2 * i + c] - r[i]) - edge : edge - (x[2 * i + c] + r[i]);
+    const double gap = low ? x[2 * i + c] - edge : edge - x[2 * i + c];
     if (gap <= std::max(s.tol, 0.5 * r[i])) out.push_back(i);
   }
   return out;

@@ -18,9 +18,10 @@ std::vector<Disc> build_packing(const PackingSpec& p, const std::string& scene_f
 // packings are defined at one resolution so far.
 std::unique_ptr<ParticleSolver> build_particles(const Scene& s, const ParticleModelSpec& model, int level);
 
-// The particles a selection names. A particle is on a side of the set when its disc comes within
-// max(tol, r_i / 2) of that side of the bounding box of all the discs (a random packing has no
-// particle exactly on a side); a box takes the particles whose centre lies in it.
+// The particles a selection names. A particle is on a side of the set when its centre lies within
+// max(tol, r_i / 2) of that side of the centres' bounding box: the lattices' outer rows and the
+// random packing's boundary ring (centres on the sides) are taken, and no disc of the interior
+// (centres at least r_i inside). A box takes the particles whose centre lies in it.
 std::vector<int> select_particles(const ParticleSolver& p, const Selection& s);
 
 }  // namespace cdem::pcmm
