@@ -155,3 +155,13 @@ TEST(Cases, WaveBarPcmmRegular) {
   EXPECT_LT(err(s, "peak_stress_rel"), 0.02);
   EXPECT_LT(s.at("energy").at("balance_error").get<double>(), 0.01);
 }
+
+// --validate writes the CGAL checks of a particle model's element system into summary.json. On
+// the cross lattice (equilateral 3-clusters) the paper's N covers every point exactly once.
+TEST(Cases, ValidateReportsTheCoverOfTheElementSystem) {
+  const auto s = run_case("gravity_column", "--model cross --validate", "gc_cross_validate");
+  EXPECT_NEAR(val(s, "cover_min"), 1.0, 1e-12);
+  EXPECT_NEAR(val(s, "cover_max"), 1.0, 1e-12);
+  EXPECT_LT(val(s, "coverage_identity_error"), 1e-12);
+  EXPECT_EQ(s.at("validation").at("start").at("inverted"), 0);
+}

@@ -18,6 +18,7 @@
 #include "cdem/fem/vtk_io.hpp"
 #include "cdem/pcmm/particle_builder.hpp"
 #include "cdem/pcmm/particle_monitors.hpp"
+#include "cdem/pcmm/validator.hpp"
 
 namespace fs = std::filesystem;
 
@@ -51,16 +52,18 @@ CaseOptions parse_case_options(const std::string& name, int argc, char** argv) {
     else if (a == "--threads") o.threads = to_int(a, need(i), 1, 1024);
     else if (a == "--quick") o.quick = true;
     else if (a == "--no-plot") o.plot = false;
+    else if (a == "--validate") o.validate = true;
     else if (a == "--help" || a == "-h") {
       std::cout << "usage: " << name
-                << " [--out DIR] [--scene FILE] [--model fem|regular|cross|random] [--level K] [--threads N] [--quick] [--no-plot]\n"
+                << " [--out DIR] [--scene FILE] [--model fem|regular|cross|random] [--level K] [--threads N] [--quick] [--no-plot] [--validate]\n"
                    "  --out DIR     output folder (default out/" << name << ")\n"
                    "  --scene FILE  scene file (default scenes/" << name << ".json)\n"
                    "  --model NAME  fem (blocks), or a PCMM particle model of the scene's \"models\"\n"
                    "  --level K     refinement: each level halves the cell size (default 0)\n"
                    "  --threads N   OpenMP threads\n"
                    "  --quick       a short run (the scene's time.quick_t_end), for CI\n"
-                   "  --no-plot     do not draw the PNG\n";
+                   "  --no-plot     do not draw the PNG\n"
+                   "  --validate    check a particle model's elements with CGAL at the start and the end\n";
       std::exit(0);
     } else {
       throw InputError("unknown option '" + a + "' (see --help)");
@@ -146,6 +149,28 @@ void CaseRun::run() {
       while (next_frame <= s.t * (1 + 1e-12)) next_frame += frame_dt;
     }
   });
+  // --validate (particle models): the CGAL checks of the element system (validator.hpp).
+  nlohmann::json validation;
+  auto validate = [&](const std::string& when) {
+    if (!opt_.validate || !particles_) return;
+    const auto& e = particles_->elements();
+    std::vector<std::array<int, 3>> keys(e.keys().begin(), e.keys().end());
+    const pcmm::ValidationReport v =
+        pcmm::validate_elements(particles_->p.x, particles_->p.radius, keys, e.n(), scene_.models.at(opt_.model).delta);
+    validation[when] = {{"elements", v.elements},
+                        {"inverted", v.inverted},
+                        {"degenerate", v.degenerate},
+                        {"coverage_identity_error", v.coverage_identity_error},
+                        {"cover_min", v.cover_min},
+                        {"cover_max", v.cover_max},
+                        {"cover_mean", v.cover_mean},
+                        {"cover_area_off", v.cover_area_off},
+                        {"regular_faces", v.regular_faces},
+                        {"regular_faces_matched", v.regular_faces_matched},
+                        {"elements_not_regular", v.elements_not_regular}};
+    std::cout << "validation (" << when << "): " << validation[when].dump() << "\n";
+  };
+  validate("start");
   const auto t0 = std::chrono::steady_clock::now();
   result_ = scheduler_.run(rc);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -186,6 +211,14 @@ void CaseRun::run() {
       {"errors", nlohmann::json::object()},
       {"values", nlohmann::json::object()},
   };
+  validate("end");
+  if (!validation.empty()) {
+    summary_["validation"] = validation;
+    for (const char* k : {"coverage_identity_error", "cover_min", "cover_max"}) {
+      summary_["values"][k] = validation["end"][k];
+      summary_["values"][std::string(k) + "_start"] = validation["start"][k];
+    }
+  }
   std::cout << "done: " << result_.steps << " steps to t = " << result_.t << " s in " << wall << " s (dt " << result_.dt
             << " s, limited by " << result_.dt_limited_by << "); energy balance error " << l.balance_error << "\n";
 }

@@ -24,6 +24,7 @@ struct CaseOptions {
   int threads = 0;     // --threads N (0: OpenMP's default)
   bool quick = false;  // --quick: a short run for CI
   bool plot = true;    // --no-plot skips the PNG
+  bool validate = false;  // --validate: check a particle model's element system with CGAL, at the start and the end
 };
 
 // Parses the common options; prints usage and exits on --help; InputError on a bad option.
