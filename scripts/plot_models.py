@@ -32,9 +32,13 @@ def runs(dirs):
     return out
 
 
+MAIN_ERROR = {"gravity_column": "uy_rel_l2_ref", "wave_bar": "velocity_rel_l2"}
+
+
 def label(s):
     e = s.get("errors", {})
-    key = next(iter(e), None)
+    key = MAIN_ERROR.get(s["case"])
+    key = key if key in e else None
     count = s["particles"] or s["elements"]
     what = "particles" if s["particles"] else "elements"
     return f"{s['model']} ({count} {what})" + (f", {key} {100 * e[key]:.2f}%" if key else "")
