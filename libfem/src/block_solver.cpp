@@ -290,10 +290,7 @@ void BlockSolver::integrate(const StepInfo& s) {
                       &dofs,        dashpots_.data(), dashpot_of_node_.data()};
   const MotionSums sums = integrate_points(p, s.t, s.dt, alpha_);
   if (sums.bad_point >= 0) throw InstabilityError(non_finite_message(p, s, node_name(sums.bad_point), sums.bad_point));
-  external_ += sums.external;
-  damping_ += sums.damping;
-  boundary_ += sums.boundary;
-  contact_ += sums.contact;
+  works_ += sums;
 }
 
 double BlockSolver::strain_energy(const Block& b) const {
@@ -322,10 +319,10 @@ void BlockSolver::add_energy(EnergyLedger& l) const {
   l.kinetic += kinetic_energy();
   l.strain += strain_energy();
   for (double w : plastic_work_) l.plastic += w;
-  l.damping += damping_;
-  l.boundary += boundary_;
-  l.contact += contact_;
-  l.external_work += external_;
+  l.damping += works_.damping;
+  l.boundary += works_.boundary;
+  l.contact += works_.contact;
+  l.external_work += works_.external;
 }
 
 ForceBalance BlockSolver::force_balance() const {

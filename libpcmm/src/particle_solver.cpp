@@ -203,10 +203,7 @@ void ParticleSolver::integrate(const StepInfo& s) {
                       &dofs,         nullptr,             no_dashpot_.data()};
   const MotionSums sums = integrate_points(a, s.t, s.dt, alpha_);
   if (sums.bad_point >= 0) throw InstabilityError(non_finite_message(a, s, particle_name(sums.bad_point), sums.bad_point));
-  external_ += sums.external;
-  damping_ += sums.damping;
-  boundary_ += sums.boundary;
-  contact_ += sums.contact;
+  works_ += sums;
 }
 
 double ParticleSolver::kinetic_energy() const {
@@ -228,10 +225,10 @@ void ParticleSolver::add_energy(EnergyLedger& l) const {
   l.kinetic += kinetic_energy();
   l.strain += u;
   l.plastic += plastic_;
-  l.damping += damping_;
-  l.boundary += boundary_;
-  l.contact += contact_;
-  l.external_work += external_;
+  l.damping += works_.damping;
+  l.boundary += works_.boundary;
+  l.contact += works_.contact;
+  l.external_work += works_.external;
 }
 
 ForceBalance ParticleSolver::force_balance() const {

@@ -102,7 +102,7 @@ class BlockSolver final : public Solver {
   double alpha_ = 0;
   // Energy accumulators.
   std::vector<double> plastic_work_;  // per block: accumulated plastic dissipation
-  double damping_ = 0, boundary_ = 0, contact_ = 0, external_ = 0;
+  MotionSums works_;  // accumulated works of the motion update
   bool finalized_ = false;
 };
 

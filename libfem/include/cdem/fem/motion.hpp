@@ -69,6 +69,11 @@ struct PointArrays {
 struct MotionSums {
   double external = 0, damping = 0, boundary = 0, contact = 0;
   int bad_point = -1;
+  // Accumulates the works of a step (a solver's running totals).
+  MotionSums& operator+=(const MotionSums& o) {
+    external += o.external, damping += o.damping, boundary += o.boundary, contact += o.contact;
+    return *this;
+  }
 };
 
 // One step for all points, in parallel, deterministic (chunked sums).

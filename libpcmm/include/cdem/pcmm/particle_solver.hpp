@@ -98,7 +98,8 @@ class ParticleSolver final : public Solver {
   // Particle -> (3 e + corner) incidences, in element order, for the gather.
   std::vector<int> inc_start_, inc_;
   std::vector<int> no_dashpot_;  // particles carry no viscous boundary yet: all -1
-  double damping_ = 0, boundary_ = 0, contact_ = 0, external_ = 0, plastic_ = 0;
+  MotionSums works_;  // accumulated works of the motion update
+  double plastic_ = 0;
 };
 
 }  // namespace cdem::pcmm
