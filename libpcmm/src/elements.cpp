@@ -6,6 +6,8 @@
 #include <iterator>
 #include <numbers>
 
+#include "cdem/fem/parallel.hpp"
+
 namespace cdem::pcmm {
 
 namespace {
@@ -110,44 +112,63 @@ int clique_size(const ContactLists& t, int a, int b, int c) {
 
 bool ElementSystem::update(const std::vector<double>& xs, const std::vector<double>& rs, const ContactLists& contacts,
                            const ContactLists& touching_lists, const ElementRules& rules, bool full) {
+  // Every loop here runs in parallel over fixed chunks whose results are joined in chunk order,
+  // so the element system is the same on any number of threads.
   const double* x = xs.data();
   const double* r = rs.data();
   const int np = static_cast<int>(rs.size());
   const bool have_last = last_contacts_.start.size() == contacts.start.size();
   std::vector<char> changed(np, 1);
-  if (!full && have_last)
+  if (!full && have_last) {
+#pragma omp parallel for schedule(static)
     for (int p = 0; p < np; ++p) changed[p] = !same_row(contacts, last_contacts_, p);
+  }
 
-  // (3) Deletion: every element is checked every step.
+  // (3) Deletion: every element is checked every step. Besides P1-P3 an element must still be
+  // counter-clockwise: the angle conditions are blind to a triangle that turned over in one step.
+  const int ne = static_cast<int>(keys_.size());
+  std::vector<char> ok(ne);
+#pragma omp parallel for schedule(static)
+  for (int e = 0; e < ne; ++e) {
+    const Key& k = keys_[e];
+    ok[e] = element_conditions_hold(x, r, k[0], k[1], k[2], rules) && gap_below_180(x, k[0], k[1], k[2]);
+  }
   std::vector<Key> kept, deleted;
   kept.reserve(keys_.size());
-  // Besides P1-P3 an element must still be counter-clockwise: the angle conditions are blind to a
-  // triangle that turned over within one step.
-  for (const Key& k : keys_)
-    (element_conditions_hold(x, r, k[0], k[1], k[2], rules) && gap_below_180(x, k[0], k[1], k[2]) ? kept : deleted)
-        .push_back(k);
+  for (int e = 0; e < ne; ++e) (ok[e] ? kept : deleted).push_back(keys_[e]);
 
-  // (4) Creation from the candidate gaps of the hosts to examine.
+  // (4) Creation from the candidate gaps of the hosts to examine, per chunk of hosts.
   auto exists = [&](const Key& k) { return std::binary_search(kept.begin(), kept.end(), k); };
-  std::vector<Key> created, open;
-  auto examine = [&](int a, int b, int c) {
+  auto examine = [&](int a, int b, int c, std::vector<Key>& created, std::vector<Key>& open) {
     const Key k{a, b, c};
     if (exists(k)) return;
     if (gap_below_180(x, a, b, c) && element_conditions_hold(x, r, a, b, c, rules)) created.push_back(k);
     else open.push_back(k);
   };
-  hosts_examined_ = 0;
-  for (int a = 0; a < np; ++a)
-    if (changed[a]) {
-      ++hosts_examined_;
-      for_each_gap(contacts, a, [&](int b, int c) { examine(a, b, c); });
-    }
+  const int nc = cdem::num_chunks(np);
+  std::vector<std::vector<Key>> created_c(nc), open_c(nc);
+  long examined = 0;
+#pragma omp parallel for schedule(static) reduction(+ : examined)
+  for (int ch = 0; ch < nc; ++ch) {
+    const int b0 = ch * cdem::kChunk, b1 = std::min(np, b0 + cdem::kChunk);
+    for (int a = b0; a < b1; ++a)
+      if (changed[a]) {
+        ++examined;
+        for_each_gap(contacts, a, [&](int b, int c) { examine(a, b, c, created_c[ch], open_c[ch]); });
+      }
+  }
+  hosts_examined_ = examined;
+  std::vector<Key> created, open;
+  for (int ch = 0; ch < nc; ++ch) {
+    created.insert(created.end(), created_c[ch].begin(), created_c[ch].end());
+    open.insert(open.end(), open_c[ch].begin(), open_c[ch].end());
+  }
   if (!full && have_last) {
     // Unchanged hosts: their candidates are last step's. Those that were not elements are the open
     // gaps; an element deleted now that is one of its host's candidates joins them (it fails now,
     // so it is open, not created).
     for (const Key& k : open_gaps_)
-      if (!changed[k[0]]) examine(k[0], k[1], k[2]);
+      if (!changed[k[0]]) examine(k[0], k[1], k[2], created, open);
     for (const Key& k : deleted)
       if (!changed[k[0]]) {
         bool candidate = false;
@@ -169,18 +190,25 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   // all of which are in the host's row: it is recomputed only where one of those rows changed
   // (or the element is new), which gives exactly what recomputing every N would.
   std::vector<char> row_changed(np, 1);
-  if (last_touching_.start.size() == touching_lists.start.size())
+  if (last_touching_.start.size() == touching_lists.start.size()) {
+#pragma omp parallel for schedule(static)
     for (int q = 0; q < np; ++q) row_changed[q] = !same_row(touching_lists, last_touching_, q);
-  std::vector<int> n_new(keys_.size());
-  std::size_t j = 0;
-  for (std::size_t e = 0; e < keys_.size(); ++e) {
+  }
+  // Where each element was last step (-1 if new): one merge walk over the two sorted key lists.
+  const int nk = static_cast<int>(keys_.size());
+  std::vector<int> was(nk, -1);
+  for (std::size_t e = 0, j = 0; e < keys_.size(); ++e) {
+    while (j < old_keys.size() && old_keys[j] < keys_[e]) ++j;
+    if (j < old_keys.size() && old_keys[j] == keys_[e]) was[e] = static_cast<int>(j);
+  }
+  std::vector<int> n_new(nk);
+#pragma omp parallel for schedule(static)
+  for (int e = 0; e < nk; ++e) {
     const Key& k = keys_[e];
-    while (j < old_keys.size() && old_keys[j] < k) ++j;
-    bool recompute = !(j < old_keys.size() && old_keys[j] == k) || row_changed[k[0]] || row_changed[k[1]] ||
-                     row_changed[k[2]];
+    bool recompute = was[e] < 0 || row_changed[k[0]] || row_changed[k[1]] || row_changed[k[2]];
     for (int q = touching_lists.start[k[0]]; q < touching_lists.start[k[0] + 1] && !recompute; ++q)
       recompute = row_changed[touching_lists.nbr[q]];
-    n_new[e] = recompute ? clique_size(touching_lists, k[0], k[1], k[2]) : n_[j];
+    n_new[e] = recompute ? clique_size(touching_lists, k[0], k[1], k[2]) : n_[was[e]];
   }
   n_ = std::move(n_new);
   last_contacts_ = contacts;
