@@ -20,7 +20,7 @@ enum class StressMemory {
   // P11 as printed: the mean of its three particles' stresses from the last step. Measured to
   // lose the stiffness of short-wavelength modes: after one step the stress no longer remembers a
   // single displaced particle (the stresses of the elements around it cancel in its mean), and the
-  // gravity column blows up within 200 steps on every packing.
+  // gravity column is stopped by the energy guard within 100 to 300 steps on every packing.
   particles,
   // The element's own stress from the last step while it lives; a new element starts from the
   // mean of its particles' stresses (P11). Particle stresses are still the means of P16.
