@@ -8,6 +8,8 @@
 #include "cdem/fem/errors.hpp"
 #include "cdem/fem/parallel.hpp"
 #include "cdem/fem/scheduler.hpp"
+#include "cdem/fem/scene.hpp"
+#include "cdem/pcmm/particle_builder.hpp"
 #include "cdem/pcmm/particle_solver.hpp"
 #include "test_support.hpp"
 
@@ -282,4 +284,24 @@ TEST(PcmmSolver, ParticleMeanStressLosesTheColumnElementMemoryHoldsIt) {
   ASSERT_GT(count, 0);
   const double want = -s.material().rho * 9.81 * 5.0;
   EXPECT_NEAR(syy / count, want, 0.05 * std::abs(want));
+}
+
+// --level on a particle model halves the radii over the same body (particle_builder.hpp): the
+// counts of case A's packings at level 1.
+TEST(PcmmSolver, RefinementHalvesTheParticlesOverTheSameBody) {
+  const Scene s = load_scene(std::string(CDEM_SOURCE_DIR) + "/scenes/gravity_column.json");
+  const ParticleModelSpec regular = refine(s, s.models.at("regular"), 1);
+  EXPECT_DOUBLE_EQ(regular.packing.radius, 0.25);
+  EXPECT_DOUBLE_EQ(regular.packing.first[0], 0.25);  // still inset by R from the origin
+  EXPECT_EQ(regular.packing.count[0], 40);
+  EXPECT_EQ(regular.packing.count[1], 40);
+  EXPECT_DOUBLE_EQ(regular.delta, 0.25);
+  const ParticleModelSpec cross = refine(s, s.models.at("cross"), 1);
+  EXPECT_EQ(cross.packing.count[0], 37);  // the same span: 18 gaps become 36
+  EXPECT_EQ(cross.packing.count[1], 41);  // 20 row gaps become 40
+  EXPECT_DOUBLE_EQ(cross.packing.first[0], s.models.at("cross").packing.first[0]);
+  EXPECT_EQ(build_packing(cross.packing, s.file).size(), 1497u);
+  const ParticleModelSpec random = refine(s, s.models.at("random"), 2);
+  EXPECT_DOUBLE_EQ(random.packing.rmax, 0.312 / 4);
+  EXPECT_DOUBLE_EQ(random.packing.box[2], 20.0);
 }

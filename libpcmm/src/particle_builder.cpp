@@ -1,6 +1,7 @@
 #include "cdem/pcmm/particle_builder.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "cdem/fem/block_builder.hpp"
@@ -57,9 +58,39 @@ std::vector<int> select_particles(const ParticleSolver& ps, const Selection& s) 
   return out;
 }
 
-std::unique_ptr<ParticleSolver> build_particles(const Scene& s, const ParticleModelSpec& m, int level) {
-  if (level != 0)
-    throw InputError(s.file + ": model '" + m.name + "' is defined at level 0 only; --level applies to the fem model");
+ParticleModelSpec refine(const Scene& s, const ParticleModelSpec& model, int level) {
+  ParticleModelSpec m = model;
+  if (level == 0) return m;
+  PackingSpec& k = m.packing;
+  if (k.type == "file")
+    throw InputError(s.file + ": model '" + m.name + "' reads its particles from a file, which --level cannot refine");
+  const int f = 1 << level;
+  m.delta /= f;
+  m.skin /= f;
+  if (k.type == "random") {
+    k.rmin /= f, k.rmax /= f;
+    return m;
+  }
+  const BlockSpec* body = nullptr;
+  for (const auto& b : s.blocks)
+    if (b.name == m.body) body = &b;
+  const double R = k.radius, Rf = R / f;
+  for (int c = 0; c < 2; ++c) {
+    // Rows of a cross lattice are sqrt(3) R apart and its first row is not inset: span rule.
+    const bool inset = !(k.type == "cross" && c == 1) && std::abs(k.first[c] - body->mesh.origin[c] - R) < 1e-9 * R;
+    if (inset) {
+      k.first[c] = body->mesh.origin[c] + Rf;
+      k.count[c] *= f;
+    } else {
+      k.count[c] = (k.count[c] - 1) * f + 1;
+    }
+  }
+  k.radius = Rf;
+  return m;
+}
+
+std::unique_ptr<ParticleSolver> build_particles(const Scene& s, const ParticleModelSpec& level0, int level) {
+  const ParticleModelSpec m = refine(s, level0, level);
   auto ps = std::make_unique<ParticleSolver>(m.body, s.materials.at(m.material), build_packing(m.packing, s.file),
                                              m.delta, m.skin);
   apply_boundaries(

@@ -14,8 +14,13 @@ namespace cdem::pcmm {
 // naming the two particles and the file.
 std::vector<Disc> build_packing(const PackingSpec& p, const std::string& scene_file);
 
-// The particle set of `model`, with the boundaries that name its body. `level` must be 0: the
-// packings are defined at one resolution so far.
+// The packing of `model` at refinement `level`: each level halves the radii (and delta and the
+// skin with them) over the same body. A lattice axis whose first centre is inset by R from the
+// body's origin stays inset (count x 2); any other keeps its first centre and its span (count - 1
+// gaps become 2 (count - 1)). A random packing keeps its box and seed. A file cannot be refined.
+ParticleModelSpec refine(const Scene& s, const ParticleModelSpec& model, int level);
+
+// The particle set of `model` at `level`, with the boundaries that name its body.
 std::unique_ptr<ParticleSolver> build_particles(const Scene& s, const ParticleModelSpec& model, int level);
 
 // The particles a selection names. A particle is on a side of the set when its centre lies within
