@@ -154,9 +154,8 @@ void CaseRun::run() {
   auto validate = [&](const std::string& when) {
     if (!opt_.validate || !particles_) return;
     const auto& e = particles_->elements();
-    std::vector<std::array<int, 3>> keys(e.keys().begin(), e.keys().end());
-    const pcmm::ValidationReport v =
-        pcmm::validate_elements(particles_->p.x, particles_->p.radius, keys, e.n(), scene_.models.at(opt_.model).delta);
+    const pcmm::ValidationReport v = pcmm::validate_elements(particles_->p.x, particles_->p.radius, e.keys(), e.n(),
+                                                             scene_.models.at(opt_.model).delta);
     validation[when] = {{"elements", v.elements},
                         {"inverted", v.inverted},
                         {"degenerate", v.degenerate},

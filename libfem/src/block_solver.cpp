@@ -10,6 +10,7 @@
 #include "cdem/fem/cst_kernel.hpp"
 #include "cdem/fem/energy.hpp"
 #include "cdem/fem/errors.hpp"
+#include "cdem/fem/incidence.hpp"
 #include "cdem/fem/parallel.hpp"
 
 namespace cdem {
@@ -96,15 +97,7 @@ void BlockSolver::finalize() {
     }
   for (int n = 0; n < nn; ++n)
     if (!(mass[n] > 0)) throw InputError(node_name(n) + " belongs to no element (it has no mass)");
-  // Node-to-element incidences in element order, so the gather sums in a fixed order.
-  node_elem_start_.assign(nn + 1, 0);
-  for (const auto& t : tri)
-    for (int k = 0; k < 3; ++k) ++node_elem_start_[t[k] + 1];
-  for (int n = 0; n < nn; ++n) node_elem_start_[n + 1] += node_elem_start_[n];
-  node_elem_.assign(3 * ne, 0);
-  std::vector<int> fill(node_elem_start_.begin(), node_elem_start_.end() - 1);
-  for (int e = 0; e < ne; ++e)
-    for (int k = 0; k < 3; ++k) node_elem_[fill[tri[e][k]]++] = 3 * e + k;
+  corner_incidence(nn, tri, node_elem_start_, node_elem_);
   plastic_work_.assign(blocks_.size(), 0.0);
   finalized_ = true;
 }

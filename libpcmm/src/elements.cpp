@@ -183,7 +183,8 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   open_gaps_ = std::move(open);
 
   const bool changed_set = !deleted.empty() || !created.empty();
-  const std::vector<Key> old_keys = std::move(keys_);
+  previous_ = std::move(keys_);
+  const std::vector<Key>& old_keys = previous_;
   keys_.clear();
   std::merge(kept.begin(), kept.end(), created.begin(), created.end(), std::back_inserter(keys_));
   // N depends on the touching rows of the element's particles and of their common neighbours,

@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "cdem/fem/errors.hpp"
-#include "cdem/fem/vtk_io.hpp"
+#include "cdem/fem/output_fields.hpp"
 #include "cdem/pcmm/particle_builder.hpp"
 
 namespace cdem::pcmm {
@@ -79,22 +79,15 @@ std::vector<ProfileRow> ParticleMonitors::profile() const {
 
 void write_particle_frame(const std::string& path, const ParticleSolver& ps) {
   const ParticleSet& p = ps.p;
-  const int n = ps.size();
-  Field disp{"displacement", 2, {}}, vel{"velocity", 2, p.v}, rad{"radius", 1, p.radius}, mass{"mass", 1, p.mass};
-  Field sxx{"sxx", 1, {}}, syy{"syy", 1, {}}, sxy{"sxy", 1, {}}, szz{"szz", 1, {}}, mean{"mean_stress", 1, {}},
-      gam{"plastic_strain", 1, p.plastic_strain}, elems{"elements", 1, std::vector<double>(n, 0.0)};
-  for (int i = 0; i < n; ++i) {
-    disp.values.insert(disp.values.end(), {p.x[2 * i] - p.x0[2 * i], p.x[2 * i + 1] - p.x0[2 * i + 1]});
-    const Stress& s = p.stress[i];
-    sxx.values.push_back(s.xx);
-    syy.values.push_back(s.yy);
-    sxy.values.push_back(s.xy);
-    szz.values.push_back(s.zz);
-    mean.values.push_back((s.xx + s.yy + s.zz) / 3);
-  }
+  std::vector<Field> f{displacement_field(p.x, p.x0), Field{"velocity", 2, p.v}, Field{"radius", 1, p.radius},
+                       Field{"mass", 1, p.mass}};
+  append_stress_fields(f, p.stress);
+  Field elems{"elements", 1, std::vector<double>(ps.size(), 0.0)};
   for (const auto& k : ps.elements().keys())
     for (int c = 0; c < 3; ++c) elems.values[k[c]] += 1;
-  write_vtu_points(path, p.x, {disp, vel, rad, mass, sxx, syy, sxy, szz, mean, gam, elems});
+  f.push_back(Field{"plastic_strain", 1, p.plastic_strain});
+  f.push_back(std::move(elems));
+  write_vtu_points(path, p.x, f);
 }
 
 }  // namespace cdem::pcmm

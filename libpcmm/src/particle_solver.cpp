@@ -8,6 +8,7 @@
 #include "cdem/fem/cst_kernel.hpp"
 #include "cdem/fem/energy.hpp"
 #include "cdem/fem/errors.hpp"
+#include "cdem/fem/incidence.hpp"
 #include "cdem/fem/parallel.hpp"
 
 namespace cdem::pcmm {
@@ -88,22 +89,14 @@ void ParticleSolver::update_topology(const StepInfo&) {
   if (cand_.builds() == 0 || cand_.needs_rebuild(p.x)) cand_.build(p.x, p.radius, delta_, skin_);
   build_touching_lists(cand_, p.x, p.radius, delta_, touching_);
   build_contact_lists(cand_, p.x, p.radius, delta_, contacts_);
-  const std::vector<ElementSystem::Key> old_keys = elems_.keys();
   if (elems_.update(p.x, p.radius, contacts_, touching_, rules_, full_) || inc_start_.empty())
-    rebuild_incidence(old_keys);
+    rebuild_incidence(elems_.previous_keys());
 }
 
 void ParticleSolver::rebuild_incidence(const std::vector<ElementSystem::Key>& old_keys) {
-  const int n = size(), ne = elems_.size();
+  const int ne = elems_.size();
   const auto& keys = elems_.keys();
-  inc_start_.assign(n + 1, 0);
-  for (const auto& k : keys)
-    for (int c = 0; c < 3; ++c) ++inc_start_[k[c] + 1];
-  for (int i = 0; i < n; ++i) inc_start_[i + 1] += inc_start_[i];
-  inc_.assign(3 * ne, 0);
-  std::vector<int> fill(inc_start_.begin(), inc_start_.end() - 1);
-  for (int e = 0; e < ne; ++e)
-    for (int c = 0; c < 3; ++c) inc_[fill[keys[e][c]]++] = 3 * e + c;
+  corner_incidence(size(), keys, inc_start_, inc_);
   // Carry each surviving element's stress over (both key lists are sorted: one merge walk); a new
   // element starts from the mean of its particles' stresses (P11).
   std::vector<Stress> carried(ne);

@@ -42,6 +42,8 @@ class ElementSystem {
               const ContactLists& touching, const ElementRules& rules, bool full);
 
   const std::vector<Key>& keys() const { return keys_; }
+  // The keys before the last update (to carry per-element state over to the new set).
+  const std::vector<Key>& previous_keys() const { return previous_; }
   // N of each element (METHOD.md 4, Open): the size of the largest clique of mutually touching
   // particles that holds the element, from the touching relation of the last update.
   const std::vector<int>& n() const { return n_; }
@@ -49,7 +51,7 @@ class ElementSystem {
   long hosts_examined() const { return hosts_examined_; }  // in the last update, for the skip's savings
 
  private:
-  std::vector<Key> keys_;
+  std::vector<Key> keys_, previous_;
   std::vector<int> n_;
   ContactLists last_contacts_, last_touching_;
   std::vector<Key> open_gaps_;  // candidate gaps that failed a condition last time, sorted
