@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "cdem/fem/errors.hpp"
 #include "cdem/fem/parallel.hpp"
 #include "cdem/fem/scheduler.hpp"
 #include "cdem/fem/scene.hpp"
+#include "cdem/pcmm/packing.hpp"
 #include "cdem/pcmm/particle_builder.hpp"
 #include "cdem/pcmm/particle_solver.hpp"
 #include "test_support.hpp"
@@ -104,6 +106,44 @@ TEST(PcmmSolver, PatchTestOnCrossPacking) {
   s.finalize();
   for (int n : s.elements().n()) EXPECT_EQ(n, 3);
   expect_patch(s, 0.5);
+}
+
+// Random packing (case B's radii and delta): the CST still gives every element the exact stress,
+// and the element forces still sum to zero over the whole set (each element's corner forces do),
+// but the interior residual is not zero: the superposed system's cover is uneven (validator), so
+// the uniform stress is not in equilibrium particle by particle. Reported, for both cover rules:
+// the even cover (cover.hpp) must reduce it, which fails for a mode that does not even the cover.
+TEST(PcmmSolver, PatchTestResidualOnRandomPacking) {
+  const auto discs = random_packing(0, 0, 0.06, 0.06, 0.00109, 0.00202, 1);
+  double rms[2];
+  for (const CoverRule rule : {CoverRule::clique, CoverRule::even}) {
+    ParticleSolver s("patch", test::rock(), discs, 0.0023, 0.001);
+    s.set_cover_rule(rule);
+    s.finalize();
+    affine_step(s, 1e-3);
+    const Stress want = affine_stress(s.material(), 1e-3);
+    const double scale = std::abs(want.xx) + std::abs(want.yy) + std::abs(want.xy);
+    for (const Stress& e : s.element_stress()) {
+      EXPECT_NEAR(e.xx, want.xx, 1e-10 * scale);
+      EXPECT_NEAR(e.yy, want.yy, 1e-10 * scale);
+    }
+    double sum[2] = {0, 0}, sum_abs = 0, sq = 0, worst = 0;
+    int interior_count = 0;
+    const double fscale = scale * 2 * 0.0016;  // stress x a mean diameter: a particle's full force
+    for (int i = 0; i < s.size(); ++i) {
+      for (int c = 0; c < 2; ++c) sum[c] += s.f_int[2 * i + c], sum_abs += std::abs(s.f_int[2 * i + c]);
+      if (!interior(s, i, 0.006)) continue;
+      const double f = std::hypot(s.f_int[2 * i], s.f_int[2 * i + 1]) / fscale;
+      sq += f * f, worst = std::max(worst, f), ++interior_count;
+    }
+    ASSERT_GT(interior_count, 100);
+    EXPECT_LT(std::hypot(sum[0], sum[1]), 1e-12 * sum_abs);  // action = reaction inside each element
+    rms[rule == CoverRule::even] = std::sqrt(sq / interior_count);
+    std::printf("random patch residual (%s cover): rms %.4f, max %.4f of stress x diameter, %d interior particles\n",
+                rule == CoverRule::even ? "even" : "clique", rms[rule == CoverRule::even], worst, interior_count);
+  }
+  EXPECT_GT(rms[0], 1e-3);  // the paper's rule leaves a residual: it is not round-off
+  EXPECT_LT(rms[1], rms[0]);
 }
 
 // Masses from the element system (P5): on the regular lattice an interior particle's share is a

@@ -182,7 +182,7 @@ TEST(Validator, NothingToCover) {
   EXPECT_EQ(v.cover_min, 0.0);
   EXPECT_EQ(v.cover_max, 0.0);
   EXPECT_EQ(v.regular_faces, 0);  // collinear centres: the triangulation has no faces
-  const ValidationReport empty = validate_elements({}, {}, {}, {}, 0.1);
+  const ValidationReport empty = validate_elements({}, {}, {}, std::vector<int>{}, 0.1);
   EXPECT_EQ(empty.elements, 0);
   EXPECT_EQ(empty.union_area, 0.0);
 }

@@ -153,9 +153,9 @@ void CaseRun::run() {
   nlohmann::json validation;
   auto validate = [&](const std::string& when) {
     if (!opt_.validate || !particles_) return;
-    const auto& e = particles_->elements();
-    const pcmm::ValidationReport v = pcmm::validate_elements(particles_->p.x, particles_->p.radius, e.keys(), e.n(),
-                                                             scene_.models.at(opt_.model).delta);
+    const pcmm::ValidationReport v =
+        pcmm::validate_elements(particles_->p.x, particles_->p.radius, particles_->elements().keys(),
+                                particles_->element_weights(), scene_.models.at(opt_.model).delta);
     validation[when] = {{"elements", v.elements},
                         {"inverted", v.inverted},
                         {"degenerate", v.degenerate},
@@ -164,6 +164,7 @@ void CaseRun::run() {
                         {"cover_max", v.cover_max},
                         {"cover_mean", v.cover_mean},
                         {"cover_area_off", v.cover_area_off},
+                        {"cover_rms_deviation", v.cover_rms_deviation},
                         {"regular_faces", v.regular_faces},
                         {"regular_faces_matched", v.regular_faces_matched},
                         {"elements_not_regular", v.elements_not_regular}};

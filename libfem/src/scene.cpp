@@ -179,6 +179,8 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
       // Default skin: a quarter of the search cutoff's particle part plus delta, so that candidate
       // lists are rebuilt every few dozen steps of ordinary motion.
       pm.skin = m.number("skin", 0.25 * (2 * rmax + pm.delta), Range::non_negative());
+      // The superposition weights (libpcmm cover.hpp): the paper's clique rule, or the even cover.
+      pm.even_cover = m.choice("cover", "clique", {"clique", "even"}) == "even";
       m.finish();
       s.models[name] = pm;
     }

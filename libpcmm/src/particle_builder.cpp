@@ -102,6 +102,7 @@ std::unique_ptr<ParticleSolver> build_particles(const Scene& s, const ParticleMo
       });
   ps->set_gravity(s.gravity[0], s.gravity[1]);
   ps->set_local_damping(s.local_damping);
+  ps->set_cover_rule(m.even_cover ? CoverRule::even : CoverRule::clique);
   ps->finalize();
   return ps;
 }

@@ -23,10 +23,11 @@ Stress particle_mean(const ParticleSet& p, const int t[3]) {
 }
 
 // Element update (METHOD.md 5) of PCMM: the old stress is the mean of the three particles'
-// stresses (P11); the corner forces are divided by N (P14). Returns {plastic work, 0}.
+// stresses (P11); the corner forces are divided by N (P14), or multiplied by the element's weight
+// when one is given (the even cover, cover.hpp). Returns {plastic work, 0}.
 template <MaterialModel M>
 std::array<double, 2> update_pcmm_elements(const ElementSystem& es, const ParticleSet& p, const Material& mat,
-                                           double dt, bool element_memory, std::array<double, 6>* force,
+                                           double dt, bool element_memory, const double* weight, std::array<double, 6>* force,
                                            Stress* stress, std::array<double, 3>* deps, double* dgamma) {
   const auto& keys = es.keys();
   const auto& n = es.n();
@@ -39,7 +40,7 @@ std::array<double, 2> update_pcmm_elements(const ElementSystem& es, const Partic
       const Stress old = element_memory ? stress[k] : particle_mean(p, t);
       CstResult r;
       const CstGradients g = cst_trial(xe, ve, old, mat, dt, r);
-      const double inv_n = 1.0 / n[k];
+      const double inv_n = weight ? weight[k] : 1.0 / n[k];
       dgamma[k] = 0;
       if constexpr (M != MaterialModel::elastic) {
         const Stress trial = r.sigma;
@@ -73,11 +74,12 @@ void ParticleSolver::finalize() {
   // Masses from the initial element system (P5), never changed afterwards.
   std::fill(p.mass.begin(), p.mass.end(), 0.0);
   const auto& keys = elems_.keys();
+  const std::vector<double> w = element_weights();
   for (int e = 0; e < elems_.size(); ++e) {
     const int t[3] = {keys[e][0], keys[e][1], keys[e][2]};
     double xe[6];
     gather_corners(p.x.data(), t, xe);
-    const double m3 = mat_.rho * 0.5 * cst_gradients(xe).twice_area / (3.0 * elems_.n()[e]);
+    const double m3 = mat_.rho * 0.5 * cst_gradients(xe).twice_area * w[e] / 3.0;
     for (int c = 0; c < 3; ++c) p.mass[t[c]] += m3;
   }
   for (int i = 0; i < n; ++i)
@@ -89,8 +91,15 @@ void ParticleSolver::update_topology(const StepInfo&) {
   if (cand_.builds() == 0 || cand_.needs_rebuild(p.x)) cand_.build(p.x, p.radius, delta_, skin_);
   build_touching_lists(cand_, p.x, p.radius, delta_, touching_);
   build_contact_lists(cand_, p.x, p.radius, delta_, contacts_);
-  if (elems_.update(p.x, p.radius, contacts_, touching_, rules_, full_) || inc_start_.empty())
+  if (elems_.update(p.x, p.radius, contacts_, touching_, rules_, full_) || inc_start_.empty()) {
     rebuild_incidence(elems_.previous_keys());
+    // The even cover's weights depend on the element set and the positions when it changed.
+    if (cover_ == CoverRule::even) even_weight_ = even_cover_weights(p.x, elems_.keys(), elems_.n());
+  }
+}
+
+std::vector<double> ParticleSolver::element_weights() const {
+  return cover_ == CoverRule::even ? even_weight_ : cover_weights(CoverRule::clique, p.x, elems_.keys(), elems_.n());
 }
 
 void ParticleSolver::rebuild_incidence(const std::vector<ElementSystem::Key>& old_keys) {
@@ -139,7 +148,8 @@ void ParticleSolver::clear_forces() {
 void ParticleSolver::internal_forces(const StepInfo& s) {
   std::array<double, 2> r{};
   const auto run = [&]<MaterialModel M>() {
-    r = update_pcmm_elements<M>(elems_, p, mat_, s.dt, memory_ == StressMemory::elements, elem_force_.data(),
+    r = update_pcmm_elements<M>(elems_, p, mat_, s.dt, memory_ == StressMemory::elements,
+                                cover_ == CoverRule::even ? even_weight_.data() : nullptr, elem_force_.data(),
                                 elem_stress_.data(), elem_deps_.data(), elem_dgamma_.data());
   };
   switch (mat_.model) {

@@ -63,7 +63,7 @@ struct Tri {
   int v[3];
   CGAL::Orientation o;            // LEFT_TURN or RIGHT_TURN
   double lo[2], hi[2];            // bounding box, slightly inflated
-  int n;
+  double w;                       // its weight 1/N
 };
 
 // Uniform bin grid over the triangles' (inflated) bounding boxes: candidates for a point.
@@ -186,18 +186,32 @@ EPoint interior_point(Face f) {
 ValidationReport validate_elements(const std::vector<double>& x, const std::vector<double>& r,
                                    const std::vector<std::array<int, 3>>& keys, const std::vector<int>& n,
                                    double delta) {
+  if (n.size() != keys.size()) throw std::invalid_argument("validate_elements: keys and n differ in size");
+  std::vector<double> w(n.size());
+  for (std::size_t e = 0; e < n.size(); ++e) {
+    if (n[e] < 1)
+      throw std::invalid_argument("validate_elements: element " + std::to_string(e) + " has N = " +
+                                  std::to_string(n[e]));
+    w[e] = 1.0 / n[e];
+  }
+  return validate_elements(x, r, keys, w, delta);
+}
+
+ValidationReport validate_elements(const std::vector<double>& x, const std::vector<double>& r,
+                                   const std::vector<std::array<int, 3>>& keys, const std::vector<double>& w,
+                                   double delta) {
   const int np = static_cast<int>(r.size());
   if (x.size() != 2 * r.size())
     throw std::invalid_argument("validate_elements: x must hold 2 coordinates per radius");
-  if (n.size() != keys.size()) throw std::invalid_argument("validate_elements: keys and n differ in size");
+  if (w.size() != keys.size()) throw std::invalid_argument("validate_elements: keys and weights differ in size");
   for (std::size_t e = 0; e < keys.size(); ++e) {
     for (int v : keys[e])
       if (v < 0 || v >= np)
         throw std::invalid_argument("validate_elements: element " + std::to_string(e) + " names particle " +
                                     std::to_string(v) + " of " + std::to_string(np));
-    if (n[e] < 1)
-      throw std::invalid_argument("validate_elements: element " + std::to_string(e) + " has N = " +
-                                  std::to_string(n[e]));
+    if (!(w[e] > 0 && w[e] <= 1))
+      throw std::invalid_argument("validate_elements: element " + std::to_string(e) + " has weight " +
+                                  std::to_string(w[e]) + " (1/N must be in (0, 1])");
   }
 
   ValidationReport rep;
@@ -223,8 +237,8 @@ ValidationReport validate_elements(const std::vector<double>& x, const std::vect
     const double* b = &x[2 * k[1]];
     const double* c = &x[2 * k[2]];
     const double S = 0.5 * std::abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
-    rep.weighted_area += S / n[e];
-    Tri t{{k[0], k[1], k[2]}, o, {0, 0}, {0, 0}, n[e]};
+    rep.weighted_area += S * w[e];
+    Tri t{{k[0], k[1], k[2]}, o, {0, 0}, {0, 0}, w[e]};
     for (int d = 0; d < 2; ++d) {
       const double lo = std::min({a[d], b[d], c[d]}), hi = std::max({a[d], b[d], c[d]});
       const double pad = 1e-12 * std::max({1.0, std::abs(lo), std::abs(hi), hi - lo});
@@ -250,8 +264,8 @@ ValidationReport validate_elements(const std::vector<double>& x, const std::vect
   }
   const TriGrid grid(tris);
   bool any_face = false;
-  double cover_area = 0, off_area = 0;
-  std::vector<std::pair<int, int>> per_n;  // (N, number of covering elements with that N)
+  double cover_area = 0, off_area = 0, dev2_area = 0;
+  std::vector<std::pair<double, int>> per_w;  // (weight, number of covering elements with that weight)
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
     if (f->is_unbounded()) continue;
     double area2 = twice_area(f->outer_ccb());
@@ -260,7 +274,7 @@ ValidationReport validate_elements(const std::vector<double>& x, const std::vect
 
     const EPoint q = interior_point(f);
     const double qx = CGAL::to_double(q.x()), qy = CGAL::to_double(q.y());
-    per_n.clear();
+    per_w.clear();
     const auto [cb, ce] = grid.candidates(qx, qy);
     for (const int* it = cb; it != ce; ++it) {
       const Tri& t = tris[static_cast<std::size_t>(*it)];
@@ -276,16 +290,16 @@ ValidationReport validate_elements(const std::vector<double>& x, const std::vect
       if (o3 == CGAL::opposite(t.o)) continue;
       if (o1 == CGAL::COLLINEAR || o2 == CGAL::COLLINEAR || o3 == CGAL::COLLINEAR)
         throw std::logic_error("validate_elements: a face's interior point lies on an element edge");
-      auto p = std::find_if(per_n.begin(), per_n.end(), [&](const auto& pn) { return pn.first == t.n; });
-      if (p == per_n.end())
-        per_n.emplace_back(t.n, 1);
+      auto p = std::find_if(per_w.begin(), per_w.end(), [&](const auto& pw) { return pw.first == t.w; });
+      if (p == per_w.end())
+        per_w.emplace_back(t.w, 1);
       else
         ++p->second;
     }
-    if (per_n.empty()) continue;  // a hole of the element system
-    std::sort(per_n.begin(), per_n.end());
+    if (per_w.empty()) continue;  // a hole of the element system
+    std::sort(per_w.begin(), per_w.end());
     double cover = 0;
-    for (const auto& [nn, cnt] : per_n) cover += static_cast<double>(cnt) / nn;
+    for (const auto& [ww, cnt] : per_w) cover += cnt * ww;
     if (!any_face) {
       rep.cover_min = rep.cover_max = cover;
       any_face = true;
@@ -295,11 +309,13 @@ ValidationReport validate_elements(const std::vector<double>& x, const std::vect
     rep.union_area += area;
     cover_area += cover * area;
     if (std::abs(cover - 1) > 1e-9) off_area += area;
+    dev2_area += (cover - 1) * (cover - 1) * area;
   }
   if (rep.union_area > 0) {
     rep.coverage_identity_error = std::abs(rep.weighted_area - rep.union_area) / rep.union_area;
     rep.cover_mean = cover_area / rep.union_area;
     rep.cover_area_off = off_area / rep.union_area;
+    rep.cover_rms_deviation = std::sqrt(dev2_area / rep.union_area);
   }
 
   // The regular triangulation, restricted to contact faces, against the element particle sets.

@@ -83,6 +83,7 @@ struct ParticleModelSpec {
   PackingSpec packing;
   double delta = 0;  // contact search tolerance (P1)
   double skin = 0;   // candidate lists are built at cutoff + skin
+  bool even_cover = false;  // "cover": "even" (libpcmm cover.hpp) instead of the paper's "clique"
 };
 
 struct Scene {

@@ -10,6 +10,7 @@
 #include "cdem/fem/motion.hpp"
 #include "cdem/fem/solver.hpp"
 #include "cdem/pcmm/contacts.hpp"
+#include "cdem/pcmm/cover.hpp"
 #include "cdem/pcmm/elements.hpp"
 #include "cdem/pcmm/particles.hpp"
 
@@ -42,6 +43,8 @@ class ParticleSolver final : public Solver {
   // The reference path of the exact-skip test: examine every host every step.
   void set_full_rebuild(bool full) { full_ = full; }
   void set_stress_memory(StressMemory m) { memory_ = m; }
+  // How the superposition weights 1/N are chosen (cover.hpp); the paper's clique rule by default.
+  void set_cover_rule(CoverRule c) { cover_ = c; }
   ElementRules& rules() { return rules_; }
   // Builds the first contacts and elements and lumps the masses from them (METHOD.md 4, P5):
   // m_p = sum over the elements holding p of rho S_e / (3 N_e); a particle in no element gets
@@ -71,6 +74,8 @@ class ParticleSolver final : public Solver {
   double kinetic_energy() const;
   std::array<double, 2> momentum() const;
   const std::vector<Stress>& element_stress() const { return elem_stress_; }
+  // Each element's weight 1/N_e under the cover rule (the factor of its mass share and forces).
+  std::vector<double> element_weights() const;
 
   // --- state ---
   ParticleSet p;
@@ -85,6 +90,8 @@ class ParticleSolver final : public Solver {
   ElementRules rules_;
   bool full_ = false, finalized_ = false;
   StressMemory memory_ = StressMemory::elements;
+  CoverRule cover_ = CoverRule::clique;
+  std::vector<double> even_weight_;  // the even cover's weights, per element (cover_ == even)
   double gravity_[2] = {0, 0};
   double alpha_ = 0;
   CandidateList cand_;

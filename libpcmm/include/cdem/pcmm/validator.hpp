@@ -31,14 +31,17 @@ struct ValidationReport {
   // The cover of a point: the sum of 1/N_e over the elements whose triangle holds it (ideally 1
   // everywhere). It is constant on each face of the arrangement (overlay) of all element edges, and
   // is evaluated exactly there: an interior point of each bounded face, exact point-in-triangle
-  // tests, then cover = sum over distinct N of count_N / N (so a fan of k copies of 1/k is exactly
-  // 1). Over the faces inside the union (cover > 0): the minimum, the maximum, the area-weighted
+  // tests, then cover = sum over distinct weights w of count_w x w (so a fan of k copies of 1/k is
+  // 1 to the last bit). Over the faces inside the union (cover > 0): the minimum, the maximum, the area-weighted
   // mean (= weighted_area / union_area up to rounding), and the fraction of the union's area where
   // |cover - 1| > 1e-9. Holes in the element system (cover 0) are not part of the union and count
-  // in none of these. All four are 0 when there are no non-degenerate elements.
+  // in none of these. All five (with the RMS deviation below) are 0 when there are no non-degenerate elements.
   double cover_min = 0, cover_max = 0;
   double cover_mean = 0;
   double cover_area_off = 0;
+  // The area-weighted root mean square of (cover - 1) over the union: how far from even the cover
+  // is, as one number.
+  double cover_rms_deviation = 0;
 
   // CGAL's regular triangulation of all particle centres, weights r^2 (the weighted Delaunay /
   // power-diagram dual), restricted to its finite faces whose three edges are all contact pairs
@@ -61,6 +64,11 @@ struct ValidationReport {
 // sizes disagree, a key names a particle out of range, or an N is below 1.
 ValidationReport validate_elements(const std::vector<double>& x, const std::vector<double>& r,
                                    const std::vector<std::array<int, 3>>& keys, const std::vector<int>& n,
+                                   double delta);
+// The same with each element's weight 1/N_e given directly (cover.hpp: the even-cover weights are
+// not reciprocals of integers). Throws std::invalid_argument for a weight outside (0, 1].
+ValidationReport validate_elements(const std::vector<double>& x, const std::vector<double>& r,
+                                   const std::vector<std::array<int, 3>>& keys, const std::vector<double>& w,
                                    double delta);
 
 }  // namespace cdem::pcmm
