@@ -15,7 +15,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-STYLE = {"fem": ("k", "-"), "regular": ("tab:blue", "--"), "cross": ("tab:orange", "-."), "random": ("tab:green", ":")}
+STYLE = {"fem": ("k", "-"), "regular": ("tab:blue", "--"), "cross": ("tab:orange", "-."), "random": ("tab:green", ":"),
+         "cross_delta_r": ("tab:red", "-.")}
+
+
+def style(s):
+    """Line colour and style of a run; the FEM model of a second scene of the case (the cross mesh) is purple."""
+    c, ls = STYLE.get(s["model"], ("gray", "-"))
+    return (c if s["scene"] == s["case"] or s["model"] != "fem" else "tab:purple"), ls
 
 
 def read_csv(path):
@@ -41,13 +48,14 @@ def label(s):
     key = key if key in e else None
     count = s["particles"] or s["elements"]
     what = "particles" if s["particles"] else "elements"
-    return f"{s['model']} ({count} {what})" + (f", {key} {100 * e[key]:.2f}%" if key else "")
+    scene = "" if s["scene"] == s["case"] else f"{s['scene']}: "
+    return f"{scene}{s['model']} ({count} {what})" + (f", {key} {100 * e[key]:.2f}%" if key else "")
 
 
 def gravity_column(rs, ax):
     for d, s in rs:
         p = read_csv(os.path.join(d, "profile.csv"))
-        c, ls = STYLE.get(s["model"], ("gray", "-"))
+        c, ls = style(s)
         ax[0].plot(p["y"], [1e3 * u for u in p["uy"]], color=c, ls=ls, marker="o", ms=3, label=label(s))
         ax[1].plot(p["y"], [1e-6 * v for v in p["syy"]], color=c, ls=ls, marker="o", ms=3, label=s["model"])
     ref = next((os.path.join(d, "profile_reference.csv") for d, _ in rs
@@ -64,7 +72,7 @@ def gravity_column(rs, ax):
 def wave_bar(rs, ax):
     for d, s in rs:
         m = read_csv(os.path.join(d, "monitors.csv"))
-        c, ls = STYLE.get(s["model"], ("gray", "-"))
+        c, ls = style(s)
         t = [1e3 * v for v in m["t"]]
         ax[0].plot(t, m["x10.vx"], color=c, ls=ls, label=label(s))
         ax[1].plot(t, [1e-6 * v for v in m["x10.sxx"]], color=c, ls=ls, label=s["model"])
@@ -85,10 +93,10 @@ def uniaxial_compression(rs, ax):
         w, h = rect["size"]
         if rect.get("pattern") == "cross":
             h = rect["cells"][1] * w / rect["cells"][0] * 3 ** 0.5 / 2
-        c, ls = STYLE.get(s["model"], ("gray", "-"))
+        c, ls = style(s)
         v = s.get("values", {})
         ax[0].plot([-1e3 * u / h for u in m["top.uy"]], [-1e-6 * r / w for r in m["top.ry"]], color=c, ls=ls,
-                   label=f"{s['model']}: plateau {v.get('plateau_stress_mpa', float('nan')):.2f} MPa")
+                   label=f"{label(s)}: plateau {v.get('plateau_stress_mpa', float('nan')):.2f} MPa")
     ax[0].set(xlabel="axial strain (1e-3)", ylabel="mean axial stress (MPa)", title="Fig. 13: stress-strain")
     ax[1].axis("off")
 
