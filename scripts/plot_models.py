@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 STYLE = {"fem": ("k", "-"), "regular": ("tab:blue", "--"), "cross": ("tab:orange", "-."), "random": ("tab:green", ":"),
-         "cross_delta_r": ("tab:red", "-.")}
+         "cross_delta_r": ("tab:red", "-."), "random_even": ("tab:olive", "-")}
 
 
 def style(s):

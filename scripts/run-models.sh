@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs cases A, B and C at level 0 for every model (fem and the PCMM regular, cross and random
-# particle models; for case B also the cross-mesh scene with its FEM model and the cross packing at
+# particle models, and the random packing with the even cover; for case B also the cross-mesh scene with its FEM model and the cross packing at
 # the paper's delta and at delta = R), then draws one figure per case with every model on it, and
 # the table of each PCMM model's difference from the FEM model of its scene (vs_fem.md), in
 # out/models/.
@@ -22,7 +22,7 @@ run() {
 }
 for case in gravity_column wave_bar uniaxial_compression; do
   dirs=()
-  for model in fem regular cross random; do run "$case" "$case" "$model"; done
+  for model in fem regular cross random random_even; do run "$case" "$case" "$model"; done
   if [ "$case" = uniaxial_compression ]; then
     for model in fem cross cross_delta_r; do run "$case" uniaxial_compression_cross "$model"; done
   fi
