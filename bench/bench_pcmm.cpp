@@ -1,13 +1,29 @@
 // Throughput of the PCMM particle step (Google Benchmark) on case A's regular packing scaled to
-// 200 x 200 = 40,000 particles (R = 0.05 m, delta = R), elastic, with a small velocity field so
-// that every element strains. Counters are particle-steps per second.
-//   BM_PcmmStep/<threads>            a whole scheduler step
-//   BM_PcmmPhase/<phase>/<threads>   one phase: 0 candidates (a forced rebuild), 1 touching and
-//                                    contact lists, 2 element system update, 3 forces, 4 integrate
+// 200 x 200 = 40,000 particles (R = 0.05 m, delta = R: 316,808 elements, 158,404 distinct
+// triangles), elastic, with a small velocity field so that every element strains but no contact
+// changes. Counters are particle-steps per second (node-steps for FEM); "threads" is the OpenMP
+// thread count.
+//   BM_PcmmStep/<threads>             a whole scheduler step, no contact change (100 steps per
+//                                     iteration, so the stable step is recomputed every 10 as in
+//                                     a run)
+//   BM_PcmmStepFullRebuild/<threads>  a whole step that rebuilds everything every step: candidate
+//                                     lists (skin 0), touching and contact lists, every host's fan,
+//                                     every N and the force groups
+//   BM_FemStepSameNodes/<threads>     a whole FEM block step at about the same node count: 200 x 200
+//                                     cells, 40,401 nodes, 80,000 triangles, elastic
+//   BM_PcmmPhase/<phase>/<threads>    one phase of the step with no contact change:
+//                                     0 candidate lists (a forced rebuild; in a run only when a
+//                                       particle moved half the skin)
+//                                     1 touching and contact lists (one pass, change flags)
+//                                     2 element system update (deletion checks, exact skip)
+//                                     3 element forces with the gather onto the particles
+//                                     4 integration
+//                                     5 stable time step (in a run every time.dt_every steps)
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
+#include "cdem/fem/block_solver.hpp"
 #include "cdem/fem/parallel.hpp"
 #include "cdem/fem/scheduler.hpp"
 #include "cdem/pcmm/packing.hpp"
@@ -18,12 +34,19 @@ using namespace cdem::pcmm;
 
 namespace {
 
-ParticleSolver make_solver() {
+constexpr double kR = 0.05, kDelta = 0.05, kSkin = 0.01;
+
+Material rock() {
   Material m;
   m.rho = 2000;
   m.K = bulk_modulus(30e9, 0.25);
   m.G = shear_modulus(30e9, 0.25);
-  ParticleSolver s("column", m, regular_packing(0.05, 0.05, 200, 200, 0.05), 0.05, 0.01);
+  return m;
+}
+
+ParticleSolver make_solver(double skin = kSkin, bool full = false) {
+  ParticleSolver s("column", rock(), regular_packing(kR, kR, 200, 200, kR), kDelta, skin);
+  s.set_full_rebuild(full);
   s.finalize();
   for (int i = 0; i < s.size(); ++i) {
     s.p.v[2 * i] = 1e-4 * std::sin(0.37 * i);
@@ -32,21 +55,65 @@ ParticleSolver make_solver() {
   return s;
 }
 
-void BM_PcmmStep(benchmark::State& st) {
-  set_threads(static_cast<int>(st.range(0)));
-  ParticleSolver s = make_solver();
+long distinct_triangles(const ElementSystem& es) {
+  long n = 0;
+  for (int e = 0; e < es.size(); ++e) n += es.leaders()[e] == e;
+  return n;
+}
+
+// Runs `steps` scheduler steps per iteration; counts points x steps.
+template <class S>
+void run_steps(benchmark::State& st, S& s, int points, int steps, const char* counter) {
   Scheduler sch;
   sch.add(&s);
   RunControl rc;
   rc.t_end = 1e9;
-  rc.max_steps = 20;
+  rc.max_steps = steps;
   rc.energy_guard = 0;
   for (auto _ : st) sch.run(rc);
-  st.counters["particle_steps_per_s"] =
-      benchmark::Counter(static_cast<double>(s.size()) * 20 * st.iterations(), benchmark::Counter::kIsRate);
+  st.counters[counter] =
+      benchmark::Counter(static_cast<double>(points) * steps * st.iterations(), benchmark::Counter::kIsRate);
+}
+
+void BM_PcmmStep(benchmark::State& st) {
+  set_threads(static_cast<int>(st.range(0)));
+  ParticleSolver s = make_solver();
+  const long builds = s.candidates().builds();
+  run_steps(st, s, s.size(), 100, "particle_steps_per_s");
   st.counters["elements"] = s.elements().size();
+  st.counters["distinct_triangles"] = distinct_triangles(s.elements());
+  st.counters["candidate_rebuilds"] = s.candidates().builds() - builds;
 }
 BENCHMARK(BM_PcmmStep)->ArgNames({"threads"})->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_PcmmStepFullRebuild(benchmark::State& st) {
+  set_threads(static_cast<int>(st.range(0)));
+  ParticleSolver s = make_solver(0.0, true);
+  const long builds = s.candidates().builds();
+  constexpr int steps = 20;
+  run_steps(st, s, s.size(), steps, "particle_steps_per_s");
+  st.counters["elements"] = s.elements().size();
+  st.counters["candidate_rebuilds_per_step"] =
+      static_cast<double>(s.candidates().builds() - builds) / (steps * static_cast<double>(st.iterations()));
+}
+BENCHMARK(BM_PcmmStepFullRebuild)->ArgNames({"threads"})->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_FemStepSameNodes(benchmark::State& st) {
+  set_threads(static_cast<int>(st.range(0)));
+  BlockSolver b;
+  b.add_block("column", rectangle_mesh(0, 0, 20, 20, 200, 200, MeshPattern::alternating), rock());
+  for (int n : b.side_nodes(0, "bottom", 1e-9)) b.fix(n, 0), b.fix(n, 1);
+  b.finalize();
+  unsigned seed = 12345;
+  for (double& v : b.v) {
+    seed = seed * 1664525u + 1013904223u;
+    v = 1e-4 * (static_cast<double>(seed >> 8) / (1 << 24) - 0.5);
+  }
+  run_steps(st, b, b.num_nodes(), 100, "node_steps_per_s");
+  st.counters["nodes"] = b.num_nodes();
+  st.counters["elements"] = b.num_elements();
+}
+BENCHMARK(BM_FemStepSameNodes)->ArgNames({"threads"})->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_PcmmPhase(benchmark::State& st) {
   set_threads(static_cast<int>(st.range(1)));
@@ -55,21 +122,20 @@ void BM_PcmmPhase(benchmark::State& st) {
   step.dt = 1e-6;
   CandidateList cand;
   ContactLists touching, contacts;
-  cand.build(s.p.x, s.p.radius, 0.05, 0.01);
+  ContactChanges changes;
+  cand.build(s.p.x, s.p.radius, kDelta, kSkin);
   ElementSystem es;
-  build_touching_lists(cand, s.p.x, s.p.radius, 0.05, touching);
-  build_contact_lists(cand, s.p.x, s.p.radius, 0.05, contacts);
-  es.update(s.p.x, s.p.radius, contacts, touching, s.rules(), true);
+  update_contact_lists(cand, s.p.x, s.p.radius, kDelta, touching, contacts, changes);
+  es.update(s.p.x, s.p.radius, contacts, touching, changes, s.rules(), false);
+  update_contact_lists(cand, s.p.x, s.p.radius, kDelta, touching, contacts, changes);  // no change now
   for (auto _ : st) {
     switch (st.range(0)) {
-      case 0: cand.build(s.p.x, s.p.radius, 0.05, 0.01); break;
-      case 1:
-        build_touching_lists(cand, s.p.x, s.p.radius, 0.05, touching);
-        build_contact_lists(cand, s.p.x, s.p.radius, 0.05, contacts);
-        break;
-      case 2: es.update(s.p.x, s.p.radius, contacts, touching, s.rules(), false); break;
+      case 0: cand.build(s.p.x, s.p.radius, kDelta, kSkin); break;
+      case 1: update_contact_lists(cand, s.p.x, s.p.radius, kDelta, touching, contacts, changes); break;
+      case 2: es.update(s.p.x, s.p.radius, contacts, touching, changes, s.rules(), false); break;
       case 3: s.internal_forces(step); break;
-      default: s.integrate(step); break;
+      case 4: s.integrate(step); break;
+      default: benchmark::DoNotOptimize(s.stable_dt()); break;
     }
     benchmark::ClobberMemory();
   }
@@ -78,7 +144,7 @@ void BM_PcmmPhase(benchmark::State& st) {
 }
 BENCHMARK(BM_PcmmPhase)
     ->ArgNames({"phase", "threads"})
-    ->ArgsProduct({{0, 1, 2, 3, 4}, {1, 2}})
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {1, 2}})
     ->UseRealTime();
 
 }  // namespace

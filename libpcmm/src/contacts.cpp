@@ -109,16 +109,17 @@ inline double close_key(const Nbr& a, const Nbr& b, double dp) {
 // is written into a fixed 12-slot row, then compacted: one pass of the geometry instead of two.
 constexpr int kMaxKept = 12;
 
-// One particle's contact list (see build_contact_lists); writes the ids into out, returns their count.
-// nb has room for the whole candidate row.
-int contacts_of(int i, const int* cand, int m, const double* x, const double* r, double delta, Nbr* nb,
-                int* out) {
+// Host i's touching candidates, in candidate order: their ids go to touch, and their
+// geometry to nb for the counter-clockwise sort. Returns their count.
+int touching_of(int i, const int* cand, int m, const double* x, const double* r, double delta, Nbr* nb,
+                int* touch) {
   const double xi = x[2 * i], yi = x[2 * i + 1];
   int k = 0;
   for (int c = 0; c < m; ++c) {
     const int j = cand[c];
     if (!touching(x, r, i, j, delta)) continue;  // the header's exact test: contacts are a subset of touching
     const double dx = x[2 * j] - xi, dy = x[2 * j + 1] - yi, d2 = dx * dx + dy * dy;
+    touch[k] = j;
     Nbr& e = nb[k++];
     e.id = j;
     e.d2 = d2;
@@ -129,6 +130,12 @@ int contacts_of(int i, const int* cand, int m, const double* x, const double* r,
       e.ux = 1, e.uy = 0, e.u2 = 1;
     }
   }
+  return k;
+}
+
+// One particle's contact list (see build_contact_lists) from its k touching neighbours nb:
+// writes the ids into out, returns their count.
+int contacts_of(Nbr* nb, int k, int* out) {
   if (k == 0) return 0;
 
   // Counter-clockwise from -180 degrees (exclusive) by pseudo-angle, ties by index.
@@ -337,57 +344,54 @@ int rows_of(const CandidateList& cand, const std::vector<double>& x, const std::
 }
 }  // namespace
 
-void build_touching_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
-                          double delta, ContactLists& out) {
-  const int n = rows_of(cand, x, r, "build_touching_lists");
-  const int* cs = cand.start().data();
-  const int* ci = cand.index().data();
-  const double* xp = x.data();
-  const double* rp = r.data();
+namespace {
+// True when row i of the compressed rows `old` (if they are rows for n particles) holds exactly
+// the m ids of `row`.
+bool same_row(const ContactLists& old, int n, int i, const int* row, int m) {
+  if (old.start.size() != static_cast<std::size_t>(n) + 1 || old.start[n] != static_cast<int>(old.nbr.size()))
+    return false;
+  const int b = old.start[i];
+  return old.start[i + 1] - b == m && std::equal(row, row + m, old.nbr.begin() + b);
+}
+
+// Compacts per-particle rows held at slots + offset(i) with count[i] entries into `out`.
+template <class Offset>
+void compact(int n, const int* slots, Offset offset, const int* count, ContactLists& out, const char* who) {
   out.start.resize(n + 1);
   out.start[0] = 0;
-  int* count = out.start.data() + 1;
-  // Count, prefix sum, fill. The test is a few flops, cheaper to repeat than to buffer; rows stay
-  // in candidate order (increasing index), and the test is symmetric, so the lists are too.
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    int m = 0;
-    for (int c = cs[i]; c < cs[i + 1]; ++c) m += touching(xp, rp, i, ci[c], delta);
-    count[i] = m;
-  }
-  prefix_sum(out.start, "build_touching_lists");
+  for (int i = 0; i < n; ++i) out.start[i + 1] = count[i];
+  prefix_sum(out.start, who);
   out.nbr.resize(out.start[n]);
   const int* st = out.start.data();
   int* nb = out.nbr.data();
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    int* row = nb + st[i];
-    for (int c = cs[i]; c < cs[i + 1]; ++c)
-      if (touching(xp, rp, i, ci[c], delta)) *row++ = ci[c];
-  }
+  for (int i = 0; i < n; ++i) std::copy(slots + offset(i), slots + offset(i) + count[i], nb + st[i]);
 }
+}  // namespace
 
-void build_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
-                         double delta, ContactLists& out) {
-  const int n = rows_of(cand, x, r, "build_contact_lists");
+void update_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
+                          double delta, ContactLists& touching_lists, ContactLists& contacts, ContactChanges& changes) {
+  const int n = rows_of(cand, x, r, "update_contact_lists");
   const int* cs = cand.start().data();
   const int* ci = cand.index().data();
   const double* xp = x.data();
   const double* rp = r.data();
-  out.start.resize(n + 1);
-  out.start[0] = 0;
-  if (n == 0) {
-    out.nbr.clear();
-    return;
-  }
-  // Fixed 12-slot rows (kMaxKept), kept per calling thread and reused: no allocation in steady state.
-  // Only raw pointers enter the parallel region: naming a thread_local there would reach each
-  // worker's own copy.
-  static thread_local std::vector<int> slots_tl;
-  if (slots_tl.size() < static_cast<std::size_t>(n) * kMaxKept) slots_tl.resize(static_cast<std::size_t>(n) * kMaxKept);
-  int* slots = slots_tl.data();
-  int* count = out.start.data() + 1;
-#pragma omp parallel
+  // Rows are written into fixed slots (touching: the candidate row's own slots; contacts: 12 per
+  // particle, kMaxKept), kept per calling thread and reused, compared with the last rows, and
+  // compacted only if some row changed. Only raw pointers enter the parallel region: naming a
+  // thread_local there would reach each worker's own copy.
+  static thread_local std::vector<int> tslots_tl, cslots_tl, tcount_tl, ccount_tl;
+  const std::size_t nc = cand.index().size();
+  if (tslots_tl.size() < nc) tslots_tl.resize(nc);
+  if (cslots_tl.size() < static_cast<std::size_t>(n) * kMaxKept) cslots_tl.resize(static_cast<std::size_t>(n) * kMaxKept);
+  tcount_tl.resize(n);
+  ccount_tl.resize(n);
+  int *tslots = tslots_tl.data(), *cslots = cslots_tl.data(), *tcount = tcount_tl.data(), *ccount = ccount_tl.data();
+  changes.touching.resize(n);
+  changes.contacts.resize(n);
+  char *tch = changes.touching.data(), *cch = changes.contacts.data();
+  bool any_t = false, any_c = false;
+#pragma omp parallel reduction(|| : any_t, any_c)
   {
     // Each worker's neighbour buffer, grown to the longest row it has seen and then reused.
     static thread_local std::vector<Nbr> buf;
@@ -395,16 +399,39 @@ void build_contact_lists(const CandidateList& cand, const std::vector<double>& x
     for (int i = 0; i < n; ++i) {
       const int m = cs[i + 1] - cs[i];
       if (buf.size() < static_cast<std::size_t>(m)) buf.resize(m);
-      count[i] = contacts_of(i, ci + cs[i], m, xp, rp, delta, buf.data(), slots + static_cast<std::size_t>(i) * kMaxKept);
+      int* trow = tslots + cs[i];
+      int* crow = cslots + static_cast<std::size_t>(i) * kMaxKept;
+      const int k = touching_of(i, ci + cs[i], m, xp, rp, delta, buf.data(), trow);
+      tcount[i] = k;
+      ccount[i] = contacts_of(buf.data(), k, crow);
+      tch[i] = !same_row(touching_lists, n, i, trow, k);
+      cch[i] = !same_row(contacts, n, i, crow, ccount[i]);
+      any_t = any_t || tch[i];
+      any_c = any_c || cch[i];
     }
   }
-  prefix_sum(out.start, "build_contact_lists");
-  out.nbr.resize(out.start[n]);
-  const int* st = out.start.data();
-  int* nb = out.nbr.data();
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) std::copy(slots + static_cast<std::size_t>(i) * kMaxKept,
-                                        slots + static_cast<std::size_t>(i) * kMaxKept + (st[i + 1] - st[i]), nb + st[i]);
+  changes.any_touching = any_t;
+  changes.any_contacts = any_c;
+  if (any_t || touching_lists.start.size() != static_cast<std::size_t>(n) + 1)
+    compact(n, tslots, [cs](int i) { return static_cast<std::size_t>(cs[i]); }, tcount, touching_lists,
+            "update_contact_lists");
+  if (any_c || contacts.start.size() != static_cast<std::size_t>(n) + 1)
+    compact(n, cslots, [](int i) { return static_cast<std::size_t>(i) * kMaxKept; }, ccount, contacts,
+            "update_contact_lists");
+}
+
+void build_touching_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
+                          double delta, ContactLists& out) {
+  ContactLists contacts;
+  ContactChanges changes;
+  update_contact_lists(cand, x, r, delta, out, contacts, changes);
+}
+
+void build_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
+                         double delta, ContactLists& out) {
+  ContactLists touching_lists;
+  ContactChanges changes;
+  update_contact_lists(cand, x, r, delta, touching_lists, out, changes);
 }
 
 }  // namespace cdem::pcmm

@@ -1,5 +1,7 @@
 #include "cdem/pcmm/elements.hpp"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -12,9 +14,13 @@ namespace cdem::pcmm {
 
 namespace {
 
-// |cos| bound of the angle window: theta in (min, max) <=> cos(max) < cos(theta) < cos(min).
+// The angle window of P2, theta in (min, max) <=> cos(max) < cos(theta) < cos(min), tested on
+// the squared cosine so that it needs no square root or division: with c = dot / |u||v|,
+// c < h <=> (h > 0: dot <= 0 or dot^2 < h^2 |u|^2 |v|^2; h <= 0: dot < 0 and dot^2 > h^2 ...).
+// It decides as the cosine itself would, except within the rounding of the threshold.
 struct AngleWindow {
-  double cos_lo, cos_hi;  // cos(max), cos(min)
+  double lo, hi;    // cos(max), cos(min)
+  double lo2, hi2;  // their squares
 };
 
 AngleWindow window(const ElementRules& r) {
@@ -25,17 +31,19 @@ AngleWindow window(const ElementRules& r) {
   if (r.min_angle_deg != min_deg || r.max_angle_deg != max_deg) {
     constexpr double deg = std::numbers::pi / 180;
     min_deg = r.min_angle_deg, max_deg = r.max_angle_deg;
-    w = {std::cos(max_deg * deg), std::cos(min_deg * deg)};
+    const double lo = std::cos(max_deg * deg), hi = std::cos(min_deg * deg);
+    w = {lo, hi, lo * lo, hi * hi};
   }
   return w;
 }
 
-bool angle_ok(double ux, double uy, double vx, double vy, const AngleWindow& w) {
-  const double c = (ux * vx + uy * vy) / std::sqrt((ux * ux + uy * uy) * (vx * vx + vy * vy));
-  return c > w.cos_lo && c < w.cos_hi;
+// dot = u . v, nn = |u|^2 |v|^2.
+bool angle_ok(double dot, double nn, const AngleWindow& w) {
+  const double d2 = dot * dot;
+  const bool below_hi = w.hi > 0 ? (dot <= 0 || d2 < w.hi2 * nn) : (dot < 0 && d2 > w.hi2 * nn);
+  const bool above_lo = w.lo < 0 ? (dot >= 0 || d2 < w.lo2 * nn) : (dot > 0 && d2 > w.lo2 * nn);
+  return below_hi && above_lo;
 }
-
-bool touch(const double* x, const double* r, int i, int j, double delta) { return touching(x, r, i, j, delta); }
 
 // The cyclically adjacent pairs (n_i, n_i+1) of host a's contact list: its candidate gaps.
 template <class F>
@@ -54,25 +62,44 @@ bool same_row(const ContactLists& a, const ContactLists& b, int i) {
 
 }  // namespace
 
+// The three copies of a triangle, (a, b, c), (b, c, a) and (c, a, b), are one triangle: the
+// conditions are evaluated from its smallest corner, so that every copy gets the same answer to
+// the last bit (rounding depends on the order of the corners).
+void canonical(int& a, int& b, int& c) {
+  if (b < a && b < c) {
+    const int t = a;
+    a = b, b = c, c = t;
+  } else if (c < a && c < b) {
+    const int t = c;
+    c = b, b = a, a = t;
+  }
+}
+
 bool element_conditions_hold(const double* x, const double* r, int a, int b, int c, const ElementRules& rules) {
-  // P1: all three pairs touch.
-  if (!touch(x, r, a, b, rules.delta) || !touch(x, r, b, c, rules.delta) || !touch(x, r, a, c, rules.delta))
-    return false;
-  // P3: each edge longer than factor x the mean radius of the three particles.
-  const double lmin = rules.min_edge_factor * (r[a] + r[b] + r[c]) / 3, l2 = lmin * lmin;
+  canonical(a, b, c);
   const double abx = x[2 * b] - x[2 * a], aby = x[2 * b + 1] - x[2 * a + 1];
   const double acx = x[2 * c] - x[2 * a], acy = x[2 * c + 1] - x[2 * a + 1];
   const double bcx = x[2 * c] - x[2 * b], bcy = x[2 * c + 1] - x[2 * b + 1];
-  if (!(abx * abx + aby * aby > l2) || !(acx * acx + acy * acy > l2) || !(bcx * bcx + bcy * bcy > l2)) return false;
+  const double ab2 = abx * abx + aby * aby, ac2 = acx * acx + acy * acy, bc2 = bcx * bcx + bcy * bcy;
+  // P1: all three pairs touch (the test of contacts.hpp, on the same differences).
+  const double sab = r[a] + r[b] + rules.delta, sac = r[a] + r[c] + rules.delta, sbc = r[b] + r[c] + rules.delta;
+  if (!(ab2 < sab * sab) || !(bc2 < sbc * sbc) || !(ac2 < sac * sac)) return false;
+  // P3: each edge longer than factor x the mean radius of the three particles.
+  const double lmin = rules.min_edge_factor * (r[a] + r[b] + r[c]) / 3, l2 = lmin * lmin;
+  if (!(ab2 > l2) || !(ac2 > l2) || !(bc2 > l2)) return false;
   // P2: each interior angle in (30, 150) degrees.
   const AngleWindow w = window(rules);
-  return angle_ok(abx, aby, acx, acy, w) && angle_ok(-abx, -aby, bcx, bcy, w) && angle_ok(-acx, -acy, -bcx, -bcy, w);
+  return angle_ok(abx * acx + aby * acy, ab2 * ac2, w) && angle_ok(-(abx * bcx + aby * bcy), ab2 * bc2, w) &&
+         angle_ok(acx * bcx + acy * bcy, ac2 * bc2, w);
 }
 
 bool gap_below_180(const double* x, int a, int b, int c) {
-  const double abx = x[2 * b] - x[2 * a], aby = x[2 * b + 1] - x[2 * a + 1];
-  const double acx = x[2 * c] - x[2 * a], acy = x[2 * c + 1] - x[2 * a + 1];
-  return abx * acy - aby * acx > 0;
+  // CGAL's filtered exact orientation: the sign of the exact determinant of the three points as
+  // given, so the answer does not depend on the order of rotation, and a gap of exactly 180
+  // degrees (collinear points) is never taken for less.
+  using Point = CGAL::Exact_predicates_inexact_constructions_kernel::Point_2;
+  return CGAL::orientation(Point(x[2 * a], x[2 * a + 1]), Point(x[2 * b], x[2 * b + 1]),
+                           Point(x[2 * c], x[2 * c + 1])) == CGAL::LEFT_TURN;
 }
 
 namespace {
@@ -112,27 +139,104 @@ int clique_size(const ContactLists& t, int a, int b, int c) {
 
 bool ElementSystem::update(const std::vector<double>& xs, const std::vector<double>& rs, const ContactLists& contacts,
                            const ContactLists& touching_lists, const ElementRules& rules, bool full) {
+  // Without the caller's change flags, the rows are compared with copies of the last ones.
+  const int np = static_cast<int>(rs.size());
+  ContactChanges ch;
+  ch.contacts.assign(np, 1);
+  ch.touching.assign(np, 1);
+  const bool have_c = last_contacts_.start.size() == contacts.start.size();
+  const bool have_t = last_touching_.start.size() == touching_lists.start.size();
+#pragma omp parallel for schedule(static)
+  for (int p = 0; p < np; ++p) {
+    if (have_c) ch.contacts[p] = !same_row(contacts, last_contacts_, p);
+    if (have_t) ch.touching[p] = !same_row(touching_lists, last_touching_, p);
+  }
+  ch.any_contacts = std::find(ch.contacts.begin(), ch.contacts.end(), 1) != ch.contacts.end();
+  ch.any_touching = std::find(ch.touching.begin(), ch.touching.end(), 1) != ch.touching.end();
+  const bool changed = update(xs, rs, contacts, touching_lists, ch, rules, full);
+  last_contacts_ = contacts;
+  last_touching_ = touching_lists;
+  return changed;
+}
+
+int ElementSystem::find(int a, int b, int c) const {
+  if (a + 1 >= static_cast<int>(host_start_.size())) return -1;
+  for (int e = host_start_[a]; e < host_start_[a + 1]; ++e)
+    if (keys_[e][1] == b && keys_[e][2] == c) return e;
+  return -1;
+}
+
+void ElementSystem::index_keys(int np) {
+  // Compressed rows of the keys per host (they are sorted by host), then each key's leader: the
+  // copy of the same triangle with the smallest host (the lowest index, so leader[e] <= e).
+  host_start_.assign(np + 1, 0);
+  for (const Key& k : keys_) ++host_start_[k[0] + 1];
+  for (int p = 0; p < np; ++p) host_start_[p + 1] += host_start_[p];
+  const int nk = size();
+  leader_.resize(nk);
+#pragma omp parallel for schedule(static)
+  for (int e = 0; e < nk; ++e) {
+    const Key& k = keys_[e];
+    int lead = e;
+    if (k[1] < k[0]) {
+      const int f = find(k[1], k[2], k[0]);
+      if (f >= 0) lead = f;
+    }
+    if (k[2] < k[0] && (lead == e || k[2] < k[1])) {
+      const int f = find(k[2], k[0], k[1]);
+      if (f >= 0) lead = f;
+    }
+    leader_[e] = lead;
+  }
+}
+
+bool ElementSystem::update(const std::vector<double>& xs, const std::vector<double>& rs, const ContactLists& contacts,
+                           const ContactLists& touching_lists, const ContactChanges& changes, const ElementRules& rules,
+                           bool full) {
   // Every loop here runs in parallel over fixed chunks whose results are joined in chunk order,
   // so the element system is the same on any number of threads.
   const double* x = xs.data();
   const double* r = rs.data();
   const int np = static_cast<int>(rs.size());
-  const bool have_last = last_contacts_.start.size() == contacts.start.size();
-  std::vector<char> changed(np, 1);
-  if (!full && have_last) {
-#pragma omp parallel for schedule(static)
-    for (int p = 0; p < np; ++p) changed[p] = !same_row(contacts, last_contacts_, p);
-  }
+  const bool have_last = updated_ && !full;
+  auto holds = [&](const Key& k) {
+    return gap_below_180(x, k[0], k[1], k[2]) && element_conditions_hold(x, r, k[0], k[1], k[2], rules);
+  };
 
   // (3) Deletion: every element is checked every step. Besides P1-P3 an element must still be
   // counter-clockwise: the angle conditions are blind to a triangle that turned over in one step.
+  // The copies of a triangle share one answer (the conditions do not depend on the host), so only
+  // the leaders are evaluated.
   const int ne = static_cast<int>(keys_.size());
-  std::vector<char> ok(ne);
-#pragma omp parallel for schedule(static)
+  std::vector<char>& ok = ok_;
+  ok.resize(ne);
+  bool all_ok = true;
+#pragma omp parallel for schedule(static) reduction(&& : all_ok)
   for (int e = 0; e < ne; ++e) {
-    const Key& k = keys_[e];
-    ok[e] = element_conditions_hold(x, r, k[0], k[1], k[2], rules) && gap_below_180(x, k[0], k[1], k[2]);
+    if (leader_[e] != e) continue;
+    ok[e] = holds(keys_[e]);
+    all_ok = all_ok && ok[e];
   }
+
+  // The exact skip, fast path: no contact or touching row changed and no element failed, so
+  // nothing can be created except from the gaps that failed last time. When none of those passes
+  // now, the element system and N are what they were.
+  if (have_last && all_ok && !changes.any_contacts && !changes.any_touching) {
+    bool any_open_passes = false;
+    const int no = static_cast<int>(open_gaps_.size());
+#pragma omp parallel for schedule(static) reduction(|| : any_open_passes)
+    for (int q = 0; q < no; ++q) any_open_passes = any_open_passes || holds(open_gaps_[q]);
+    if (!any_open_passes) {
+      hosts_examined_ = 0;
+      return false;
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (int e = 0; e < ne; ++e)
+    if (leader_[e] != e) ok[e] = ok[leader_[e]];
+
+  std::vector<char> changed(np, 1);
+  if (have_last) std::copy(changes.contacts.begin(), changes.contacts.end(), changed.begin());
   std::vector<Key> kept, deleted;
   kept.reserve(keys_.size());
   for (int e = 0; e < ne; ++e) (ok[e] ? kept : deleted).push_back(keys_[e]);
@@ -142,7 +246,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   auto examine = [&](int a, int b, int c, std::vector<Key>& created, std::vector<Key>& open) {
     const Key k{a, b, c};
     if (exists(k)) return;
-    if (gap_below_180(x, a, b, c) && element_conditions_hold(x, r, a, b, c, rules)) created.push_back(k);
+    if (holds(k)) created.push_back(k);
     else open.push_back(k);
   };
   const int nc = cdem::num_chunks(np);
@@ -163,7 +267,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
     created.insert(created.end(), created_c[ch].begin(), created_c[ch].end());
     open.insert(open.end(), open_c[ch].begin(), open_c[ch].end());
   }
-  if (!full && have_last) {
+  if (have_last) {
     // Unchanged hosts: their candidates are last step's. Those that were not elements are the open
     // gaps; an element deleted now that is one of its host's candidates joins them (it fails now,
     // so it is open, not created).
@@ -182,7 +286,8 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   open.erase(std::unique(open.begin(), open.end()), open.end());
   open_gaps_ = std::move(open);
 
-  const bool changed_set = !deleted.empty() || !created.empty();
+  const bool changed_set = !deleted.empty() || !created.empty() || !updated_;
+  if (!full && !changed_set && !changes.any_touching) return false;  // the same keys, and every N as it was
   previous_ = std::move(keys_);
   const std::vector<Key>& old_keys = previous_;
   keys_.clear();
@@ -190,11 +295,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   // N depends on the touching rows of the element's particles and of their common neighbours,
   // all of which are in the host's row: it is recomputed only where one of those rows changed
   // (or the element is new), which gives exactly what recomputing every N would.
-  std::vector<char> row_changed(np, 1);
-  if (last_touching_.start.size() == touching_lists.start.size()) {
-#pragma omp parallel for schedule(static)
-    for (int q = 0; q < np; ++q) row_changed[q] = !same_row(touching_lists, last_touching_, q);
-  }
+  const std::vector<char>& row_changed = changes.touching;
   // Where each element was last step (-1 if new): one merge walk over the two sorted key lists.
   const int nk = static_cast<int>(keys_.size());
   std::vector<int> was(nk, -1);
@@ -203,18 +304,20 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
     if (j < old_keys.size() && old_keys[j] == keys_[e]) was[e] = static_cast<int>(j);
   }
   std::vector<int> n_new(nk);
-#pragma omp parallel for schedule(static)
+  bool n_changed = false;
+#pragma omp parallel for schedule(static) reduction(|| : n_changed)
   for (int e = 0; e < nk; ++e) {
     const Key& k = keys_[e];
-    bool recompute = was[e] < 0 || row_changed[k[0]] || row_changed[k[1]] || row_changed[k[2]];
+    bool recompute = full || was[e] < 0 || row_changed[k[0]] || row_changed[k[1]] || row_changed[k[2]];
     for (int q = touching_lists.start[k[0]]; q < touching_lists.start[k[0] + 1] && !recompute; ++q)
       recompute = row_changed[touching_lists.nbr[q]];
     n_new[e] = recompute ? clique_size(touching_lists, k[0], k[1], k[2]) : n_[was[e]];
+    n_changed = n_changed || was[e] < 0 || n_new[e] != n_[was[e]];
   }
   n_ = std::move(n_new);
-  last_contacts_ = contacts;
-  last_touching_ = touching_lists;
-  return changed_set;
+  index_keys(np);
+  updated_ = true;
+  return changed_set || n_changed;
 }
 
 }  // namespace cdem::pcmm

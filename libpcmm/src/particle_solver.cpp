@@ -1,6 +1,8 @@
 #include "cdem/pcmm/particle_solver.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <sstream>
 
@@ -8,51 +10,35 @@
 #include "cdem/fem/cst_kernel.hpp"
 #include "cdem/fem/energy.hpp"
 #include "cdem/fem/errors.hpp"
-#include "cdem/fem/incidence.hpp"
 #include "cdem/fem/parallel.hpp"
 
 namespace cdem::pcmm {
 
 namespace {
 
-// P11: the mean of an element's three particle stresses.
-Stress particle_mean(const ParticleSet& p, const int t[3]) {
-  const Stress &s0 = p.stress[t[0]], &s1 = p.stress[t[1]], &s2 = p.stress[t[2]];
+// P11: the mean of an element's three particle stresses, summed from the triangle's smallest
+// corner so that every copy of a triangle made at the same step starts from the same bits.
+Stress particle_mean(const Stress* ps, const int t[3]) {
+  const Stress &s0 = ps[t[0]], &s1 = ps[t[1]], &s2 = ps[t[2]];
   return {(s0.xx + s1.xx + s2.xx) / 3, (s0.yy + s1.yy + s2.yy) / 3, (s0.xy + s1.xy + s2.xy) / 3,
           (s0.zz + s1.zz + s2.zz) / 3};
 }
 
-// Element update (METHOD.md 5) of PCMM: the old stress is the mean of the three particles'
-// stresses (P11); the corner forces are divided by N (P14). Returns {plastic work, 0}.
-template <MaterialModel M>
-std::array<double, 2> update_pcmm_elements(const ElementSystem& es, const ParticleSet& p, const Material& mat,
-                                           double dt, bool element_memory, std::array<double, 6>* force,
-                                           Stress* stress, std::array<double, 3>* deps, double* dgamma) {
-  const auto& keys = es.keys();
-  const auto& n = es.n();
-  return chunked_reduce<2>(es.size(), [&](int b, int e, std::array<double, 2>& acc) {
-    for (int k = b; k < e; ++k) {
-      const int t[3] = {keys[k][0], keys[k][1], keys[k][2]};
-      double xe[6], ve[6];
-      gather_corners(p.x.data(), t, xe);
-      gather_corners(p.v.data(), t, ve);
-      const Stress old = element_memory ? stress[k] : particle_mean(p, t);
-      CstResult r;
-      const CstGradients g = cst_trial(xe, ve, old, mat, dt, r);
-      const double inv_n = 1.0 / n[k];
-      dgamma[k] = 0;
-      if constexpr (M != MaterialModel::elastic) {
-        const Stress trial = r.sigma;
-        if (plastic_correction<M>(r.sigma, mat, &dgamma[k]) != YieldRegion::elastic)
-          acc[0] += 0.5 * r.twice_area * inv_n * plastic_work_density(trial, r.sigma, mat);
-      }
-      cst_forces(g, inv_n, r);
-      for (int c = 0; c < 6; ++c) force[k][c] = r.f[c];
-      stress[k] = r.sigma;
-      deps[k] = {r.deps[0], r.deps[1], r.deps[2]};
-    }
-  });
+// (a, b, c) rotated to start at its smallest index (the same counter-clockwise triangle).
+std::array<int, 3> canonical(const ElementSystem::Key& k) {
+  const int m = k[0] < k[1] ? (k[0] < k[2] ? 0 : 2) : (k[1] < k[2] ? 1 : 2);
+  return {k[m], k[(m + 1) % 3], k[(m + 2) % 3]};
 }
+
+bool same_bits(const Stress& a, const Stress& b) { return std::memcmp(&a, &b, sizeof(Stress)) == 0; }
+
+// Per-particle sums of one chunk's gather: force, stress, strain increment, plastic increment.
+struct ChunkSums {
+  std::vector<double> f, s, de, dg;
+  void zero(int n) {
+    f.assign(2 * n, 0.0), s.assign(4 * n, 0.0), de.assign(3 * n, 0.0), dg.assign(n, 0.0);
+  }
+};
 
 }  // namespace
 
@@ -87,47 +73,125 @@ void ParticleSolver::finalize() {
 
 void ParticleSolver::update_topology(const StepInfo&) {
   if (cand_.builds() == 0 || cand_.needs_rebuild(p.x)) cand_.build(p.x, p.radius, delta_, skin_);
-  build_touching_lists(cand_, p.x, p.radius, delta_, touching_);
-  build_contact_lists(cand_, p.x, p.radius, delta_, contacts_);
-  if (elems_.update(p.x, p.radius, contacts_, touching_, rules_, full_) || inc_start_.empty())
-    rebuild_incidence(elems_.previous_keys());
+  update_contact_lists(cand_, p.x, p.radius, delta_, touching_, contacts_, changes_);
+  // The full path rebuilds the groups every step too (the same groups, see rebuild_groups).
+  if (elems_.update(p.x, p.radius, contacts_, touching_, changes_, rules_, full_) || !grouped_ || full_)
+    rebuild_groups(elems_.previous_keys());
 }
 
-void ParticleSolver::rebuild_incidence(const std::vector<ElementSystem::Key>& old_keys) {
-  const int ne = elems_.size();
+void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_keys) {
+  const int ne = elems_.size(), np = size();
   const auto& keys = elems_.keys();
-  corner_incidence(size(), keys, inc_start_, inc_);
-  // Carry each surviving element's stress over (both key lists are sorted: one merge walk); a new
-  // element starts from the mean of its particles' stresses (P11).
-  std::vector<Stress> carried(ne);
+  const auto& lead = elems_.leaders();
+  // Groups: copies of one triangle that hold the same stress bits compute the same update to the
+  // last bit, so each group is computed once and counts its copies (mult). A surviving element
+  // stays in its group (groups never merge afterwards, even if their stresses came to agree); a
+  // new element starts from the mean of its particles' stresses (P11) and joins a group of its
+  // triangle with those very bits (its copies made at the same step), or opens one. So the groups
+  // depend only on the history of the element set, not on when they were rebuilt, and rebuilding
+  // every step (the full path) gives the same groups, in the same order, as rebuilding on change.
+  // Groups are numbered in the order of their first element; `next` chains one triangle's groups.
+  const std::vector<int> old_group = std::move(elem_group_);
+  const std::vector<Stress> old_stress = std::move(group_stress_);
+  group_tri_.clear(), group_mult_.clear(), group_n_.clear(), group_key_.clear(), group_stress_.clear();
+  elem_group_.assign(ne, -1);
+  std::vector<int> first(ne, -1), next, renumber(old_stress.size(), -1);
+  auto open_group = [&](int e, int L, int last, const Stress& st) {
+    const int g = static_cast<int>(group_tri_.size());
+    group_tri_.push_back(canonical(keys[e]));
+    group_mult_.push_back(0);
+    group_n_.push_back(elems_.n()[L]);
+    group_key_.push_back(e);
+    group_stress_.push_back(st);
+    next.push_back(-1);
+    (last < 0 ? first[L] : next[last]) = g;
+    return g;
+  };
   std::size_t j = 0;
   for (int e = 0; e < ne; ++e) {
+    const int L = lead[e];
+    int last = -1;
+    for (int h = first[L]; h >= 0; h = next[h]) last = h;
     while (j < old_keys.size() && old_keys[j] < keys[e]) ++j;
-    const int t[3] = {keys[e][0], keys[e][1], keys[e][2]};
-    carried[e] = (j < old_keys.size() && old_keys[j] == keys[e] && j < elem_stress_.size()) ? elem_stress_[j]
-                                                                                               : particle_mean(p, t);
+    int g;
+    if (grouped_ && j < old_keys.size() && old_keys[j] == keys[e]) {
+      int& r = renumber[old_group[j]];
+      if (r < 0) r = open_group(e, L, last, old_stress[old_group[j]]);
+      g = r;
+    } else {
+      const std::array<int, 3> t = canonical(keys[e]);
+      const Stress st = particle_mean(p.stress.data(), t.data());
+      g = first[L];
+      while (g >= 0 && !same_bits(group_stress_[g], st)) g = next[g];
+      if (g < 0) g = open_group(e, L, last, st);
+    }
+    ++group_mult_[g];
+    elem_group_[e] = g;
   }
-  elem_stress_ = std::move(carried);
-  elem_force_.resize(ne);
-  elem_deps_.resize(ne);
-  elem_dgamma_.resize(ne);
+  const int ng = static_cast<int>(group_tri_.size());
+  group_stress_next_.resize(ng);
+  // Per chunk of particles, the groups with a corner in it, in group order: its gather. The
+  // chunk of a group's smallest corner owns it (writes its stress, counts its plastic work).
+  const int nc = num_chunks(np);
+  chunk_start_.assign(nc + 1, 0);
+  elem_count_.assign(np, 0);
+  auto chunks_of = [](const std::array<int, 3>& t, int out[3]) {
+    int k = 0;
+    for (int c = 0; c < 3; ++c) {
+      const int ch = t[c] / kChunk;
+      if (std::find(out, out + k, ch) == out + k) out[k++] = ch;
+    }
+    return k;
+  };
+  for (int g = 0; g < ng; ++g) {
+    int ch[3];
+    const int k = chunks_of(group_tri_[g], ch);
+    for (int q = 0; q < k; ++q) ++chunk_start_[ch[q] + 1];
+    for (int c = 0; c < 3; ++c) elem_count_[group_tri_[g][c]] += group_mult_[g];
+  }
+  for (int c = 0; c < nc; ++c) chunk_start_[c + 1] += chunk_start_[c];
+  chunk_entry_.resize(chunk_start_[nc]);
+  std::vector<int> fill(chunk_start_.begin(), chunk_start_.end() - (nc > 0 ? 1 : 0));
+  for (int g = 0; g < ng; ++g) {
+    int ch[3];
+    const int k = chunks_of(group_tri_[g], ch);
+    for (int q = 0; q < k; ++q) chunk_entry_[fill[ch[q]]++] = 2 * g + (q == 0);  // ch[0]: the smallest corner's
+  }
+  grouped_ = true;
+}
+
+std::vector<Stress> ParticleSolver::element_stress() const {
+  std::vector<Stress> s(elem_group_.size());
+  for (std::size_t e = 0; e < s.size(); ++e) s[e] = group_stress_[elem_group_[e]];
+  return s;
 }
 
 DtEstimate ParticleSolver::stable_dt() const {
   // The element eigenvalue bound, as for blocks: dividing an element's stiffness and its share of
-  // the particle masses by the same N leaves its frequency unchanged.
-  DtEstimate best;
-  const auto& keys = elems_.keys();
+  // the particle masses by the same N leaves its frequency unchanged. Copies of a triangle have
+  // one frequency, so each group is taken once. Per chunk the first largest (the last NaN), then
+  // the chunks in order with the same rule: the serial answer on any thread count.
+  const int ng = static_cast<int>(group_tri_.size()), nc = num_chunks(ng);
+  std::vector<std::pair<double, int>> best_c(nc, {0.0, -1});
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    const int b = c * kChunk, e = std::min(ng, b + kChunk);
+    double w2max = 0;
+    int arg = -1;
+    for (int g = b; g < e; ++g) {
+      double xe[6];
+      gather_corners(p.x.data(), group_tri_[g].data(), xe);
+      const double w2 = cst_omega_max_sq(xe, mat_);
+      if (w2 > w2max || !(w2 == w2)) w2max = w2, arg = g;
+    }
+    best_c[c] = {w2max, arg};
+  }
   double w2max = 0;
   int arg = -1;
-  for (int e = 0; e < elems_.size(); ++e) {
-    const int t[3] = {keys[e][0], keys[e][1], keys[e][2]};
-    double xe[6];
-    gather_corners(p.x.data(), t, xe);
-    const double w2 = cst_omega_max_sq(xe, mat_);
-    if (w2 > w2max || !(w2 == w2)) w2max = w2, arg = e;
-  }
-  if (arg >= 0) best = {2.0 / std::sqrt(w2max), element_name(arg)};
+  for (const auto& [w2, g] : best_c)
+    if (g >= 0 && (w2 > w2max || !(w2 == w2))) w2max = w2, arg = g;
+  DtEstimate best;
+  if (arg >= 0) best = {2.0 / std::sqrt(w2max), element_name(group_key_[arg])};
   return best;
 }
 
@@ -136,47 +200,92 @@ void ParticleSolver::clear_forces() {
   std::fill(f_ext.begin(), f_ext.end(), 0.0);
 }
 
-void ParticleSolver::internal_forces(const StepInfo& s) {
-  std::array<double, 2> r{};
-  const auto run = [&]<MaterialModel M>() {
-    r = update_pcmm_elements<M>(elems_, p, mat_, s.dt, memory_ == StressMemory::elements, elem_force_.data(),
-                                elem_stress_.data(), elem_deps_.data(), elem_dgamma_.data());
-  };
-  switch (mat_.model) {
-    case MaterialModel::elastic: run.template operator()<MaterialModel::elastic>(); break;
-    case MaterialModel::mohr_coulomb: run.template operator()<MaterialModel::mohr_coulomb>(); break;
-    case MaterialModel::water: run.template operator()<MaterialModel::water>(); break;
+template <MaterialModel M>
+double ParticleSolver::update_groups(double dt) {
+  // Element update (METHOD.md 5) fused with the gather (P15, P16), per chunk of particles: the
+  // chunk's groups are updated in group order and their corner results added, scaled by their
+  // copies, to the chunk's own particles only, so each particle sums its elements in one fixed
+  // order on any number of threads. A group with corners in two chunks is computed by both, to
+  // the same bits, and stored by its owner; old stresses are read from one buffer and new ones
+  // written to the other, so the order of chunks does not matter.
+  const int np = size(), nc = num_chunks(np);
+  const bool memory = memory_ == StressMemory::elements;
+  // P11 as printed reads the particle stresses of the last step: keep them while this step's are written.
+  if (!memory) particle_stress_old_ = p.stress;
+  const Stress* pstress = memory ? nullptr : particle_stress_old_.data();
+  std::vector<double> plastic_c(nc, 0.0);
+#pragma omp parallel
+  {
+    static thread_local ChunkSums sums;
+#pragma omp for schedule(static)
+    for (int ch = 0; ch < nc; ++ch) {
+      const int b0 = ch * kChunk, b1 = std::min(np, b0 + kChunk), nb = b1 - b0;
+      sums.zero(nb);
+      double* f = sums.f.data();
+      double* sg = sums.s.data();
+      double* de = sums.de.data();
+      double* dg = sums.dg.data();
+      double plastic = 0;
+      for (int q = chunk_start_[ch]; q < chunk_start_[ch + 1]; ++q) {
+        const int g = chunk_entry_[q] >> 1;
+        const bool own = chunk_entry_[q] & 1;
+        const int* t = group_tri_[g].data();
+        double xe[6], ve[6];
+        gather_corners(p.x.data(), t, xe);
+        gather_corners(p.v.data(), t, ve);
+        const Stress old = memory ? group_stress_[g] : particle_mean(pstress, t);
+        CstResult r;
+        const CstGradients gr = cst_trial(xe, ve, old, mat_, dt, r);
+        const double mult = group_mult_[g], scale = mult / group_n_[g];
+        double dgamma = 0;
+        if constexpr (M != MaterialModel::elastic) {
+          const Stress trial = r.sigma;
+          if (plastic_correction<M>(r.sigma, mat_, &dgamma) != YieldRegion::elastic && own)
+            plastic += 0.5 * r.twice_area * scale * plastic_work_density(trial, r.sigma, mat_);
+        }
+        cst_forces(gr, scale, r);
+        if (own) group_stress_next_[g] = r.sigma;
+        for (int c = 0; c < 3; ++c) {
+          const int i = t[c] - b0;
+          if (i < 0 || i >= nb) continue;
+          f[2 * i] += r.f[2 * c];
+          f[2 * i + 1] += r.f[2 * c + 1];
+          sg[4 * i] += mult * r.sigma.xx, sg[4 * i + 1] += mult * r.sigma.yy;
+          sg[4 * i + 2] += mult * r.sigma.xy, sg[4 * i + 3] += mult * r.sigma.zz;
+          for (int k = 0; k < 3; ++k) de[3 * i + k] += mult * r.deps[k];
+          if constexpr (M != MaterialModel::elastic) dg[i] += mult * dgamma;
+        }
+      }
+      plastic_c[ch] = plastic;
+      // The particles: forces (already divided by N), and stress and strain as the means over
+      // the particle's elements (P15, P16). A particle with no element keeps its stress if it
+      // has contacts, and is stress-free if it has none (METHOD.md 5, Open).
+      for (int i = 0; i < nb; ++i) {
+        const int pi = b0 + i, m = elem_count_[pi];
+        f_int[2 * pi] = f[2 * i];
+        f_int[2 * pi + 1] = f[2 * i + 1];
+        if (m > 0) {
+          const double inv = 1.0 / m;
+          p.stress[pi] = {sg[4 * i] * inv, sg[4 * i + 1] * inv, sg[4 * i + 2] * inv, sg[4 * i + 3] * inv};
+          for (int k = 0; k < 3; ++k) p.strain[pi][k] += de[3 * i + k] * inv;
+          if constexpr (M != MaterialModel::elastic) p.plastic_strain[pi] += dg[i] * inv;
+        } else if (touching_.start[pi + 1] == touching_.start[pi]) {
+          p.stress[pi] = Stress{};
+        }
+      }
+    }
   }
-  plastic_ += r[0];
-  // Gather onto the particles, each in element order: forces (already divided by N), and the
-  // particle stress and strain as the means over the particle's elements (P15, P16). A particle
-  // with no element keeps its stress if it has contacts, and is stress-free if it has none
-  // (METHOD.md 5, Open).
-  const int n = size();
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    const int k0 = inc_start_[i], k1 = inc_start_[i + 1];
-    double fx = 0, fy = 0;
-    Stress sm;
-    double de[3] = {0, 0, 0}, dg = 0;
-    for (int k = k0; k < k1; ++k) {
-      const int e = inc_[k] / 3, c = inc_[k] % 3;
-      fx += elem_force_[e][2 * c];
-      fy += elem_force_[e][2 * c + 1];
-      sm.xx += elem_stress_[e].xx, sm.yy += elem_stress_[e].yy, sm.xy += elem_stress_[e].xy, sm.zz += elem_stress_[e].zz;
-      for (int q = 0; q < 3; ++q) de[q] += elem_deps_[e][q];
-      dg += elem_dgamma_[e];
-    }
-    f_int[2 * i] = fx;
-    f_int[2 * i + 1] = fy;
-    if (k1 > k0) {
-      const double inv = 1.0 / (k1 - k0);
-      p.stress[i] = {sm.xx * inv, sm.yy * inv, sm.xy * inv, sm.zz * inv};
-      for (int q = 0; q < 3; ++q) p.strain[i][q] += de[q] * inv;
-      p.plastic_strain[i] += dg * inv;
-    } else if (touching_.start[i + 1] == touching_.start[i]) {
-      p.stress[i] = Stress{};
-    }
+  group_stress_.swap(group_stress_next_);
+  double plastic = 0;
+  for (double w : plastic_c) plastic += w;
+  return plastic;
+}
+
+void ParticleSolver::internal_forces(const StepInfo& s) {
+  switch (mat_.model) {
+    case MaterialModel::elastic: plastic_ += update_groups<MaterialModel::elastic>(s.dt); break;
+    case MaterialModel::mohr_coulomb: plastic_ += update_groups<MaterialModel::mohr_coulomb>(s.dt); break;
+    case MaterialModel::water: plastic_ += update_groups<MaterialModel::water>(s.dt); break;
   }
 }
 

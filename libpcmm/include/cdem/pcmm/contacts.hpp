@@ -48,6 +48,19 @@ inline bool touching(const double* x, const double* r, int i, int j, double delt
 struct ContactLists {
   std::vector<int> start, nbr;  // compressed rows, as CandidateList
 };
+// Which rows changed in the last update_contact_lists, per particle (1: the row differs from the
+// one the lists held before, or they held none), and whether any did.
+struct ContactChanges {
+  std::vector<char> touching, contacts;
+  bool any_touching = true, any_contacts = true;
+};
+// Refreshes both lists of every particle in one pass over its candidates (the rows are those of
+// build_touching_lists and build_contact_lists below), and reports which rows changed. Rows that
+// did not change are not rewritten: when none did, the lists are left exactly as they were, which
+// is what makes a step without contact changes cheap (the element system's exact skip reads the
+// flags instead of comparing rows).
+void update_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
+                          double delta, ContactLists& touching, ContactLists& contacts, ContactChanges& changes);
 void build_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
                          double delta, ContactLists& out);
 // The unpruned touching relation (symmetric), same layout: what the element conditions use.

@@ -18,12 +18,15 @@ struct ElementRules {
   double min_edge_factor = 0.5;     // P3: each edge > factor x the mean radius of its three particles
 };
 
-// Conditions P1-P3 for the triangle (a, b, c) at the current positions.
+// Conditions P1-P3 for the triangle (a, b, c) at the current positions. They are evaluated from
+// the triangle's smallest corner, so (a, b, c), (b, c, a) and (c, a, b) get the same answer.
 bool element_conditions_hold(const double* x, const double* r, int a, int b, int c, const ElementRules& rules);
 
 // Host a's counter-clockwise neighbours n_i, n_i+1 may span a triangle only when the
 // counter-clockwise gap from n_i to n_i+1 seen from a is below 180 degrees (METHOD.md 3,
-// "Subtlety"): a gap of 180 or more has nothing on that side.
+// "Subtlety"): a gap of 180 or more has nothing on that side. The test is CGAL's exact
+// orientation predicate (filtered: exact arithmetic only when the floating-point sign is in doubt),
+// so collinear points give a gap of exactly 180, never less.
 bool gap_below_180(const double* x, int a, int b, int c);
 
 // The element system. Elements are kept sorted by their key (host, b, c), where the host is the
@@ -35,27 +38,41 @@ class ElementSystem {
 
   // One step of METHOD.md 1 (3) and (4): deletes the elements that fail P1-P3, then creates the
   // candidates of the hosts' contact lists that pass them and are new. With `full` every host is
-  // examined; otherwise only the hosts whose contact list changed since the last update, and the
+  // examined and every N recomputed; otherwise only the hosts whose contact list changed since the last update, and the
   // candidate gaps that failed last time (their geometry may have changed), which gives exactly
-  // the same element system (a test proves it). Returns true if the element set changed.
+  // the same element system (a test proves it). `changes` says which rows of the lists changed
+  // since the last update (update_contact_lists gives it); when no row changed, no element fails
+  // and no failed gap now passes, the update returns at once and the system is untouched.
+  // Returns true if the element set or some N changed.
+  bool update(const std::vector<double>& x, const std::vector<double>& r, const ContactLists& contacts,
+              const ContactLists& touching, const ContactChanges& changes, const ElementRules& rules, bool full);
+  // The same, finding the changed rows by comparing with copies of the lists of the last call.
   bool update(const std::vector<double>& x, const std::vector<double>& r, const ContactLists& contacts,
               const ContactLists& touching, const ElementRules& rules, bool full);
 
   const std::vector<Key>& keys() const { return keys_; }
-  // The keys before the last update (to carry per-element state over to the new set).
+  // The keys before the last update that changed the set (to carry per-element state over).
   const std::vector<Key>& previous_keys() const { return previous_; }
   // N of each element (METHOD.md 4, Open): the size of the largest clique of mutually touching
   // particles that holds the element, from the touching relation of the last update.
   const std::vector<int>& n() const { return n_; }
+  // The copies of one triangle (the same three particles, stored by different hosts: (a, b, c),
+  // (b, c, a), (c, a, b)) share geometry, conditions and N. leaders()[e] is the index of the copy
+  // of e's triangle with the smallest host, so leaders()[e] <= e.
+  const std::vector<int>& leaders() const { return leader_; }
   int size() const { return static_cast<int>(keys_.size()); }
   long hosts_examined() const { return hosts_examined_; }  // in the last update, for the skip's savings
 
  private:
+  int find(int host, int b, int c) const;  // index of key (host, b, c), or -1
+  void index_keys(int particles);
   std::vector<Key> keys_, previous_;
-  std::vector<int> n_;
+  std::vector<int> n_, leader_, host_start_;
+  std::vector<char> ok_;
   ContactLists last_contacts_, last_touching_;
   std::vector<Key> open_gaps_;  // candidate gaps that failed a condition last time, sorted
   long hosts_examined_ = 0;
+  bool updated_ = false;
 };
 
 // The largest clique of mutually touching particles that holds a, b and c, from a symmetric

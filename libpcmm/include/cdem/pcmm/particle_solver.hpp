@@ -70,7 +70,8 @@ class ParticleSolver final : public Solver {
   std::string element_name(int e) const;
   double kinetic_energy() const;
   std::array<double, 2> momentum() const;
-  const std::vector<Stress>& element_stress() const { return elem_stress_; }
+  // Each element's stress (in the order of elements().keys()).
+  std::vector<Stress> element_stress() const;
 
   // --- state ---
   ParticleSet p;
@@ -78,25 +79,32 @@ class ParticleSolver final : public Solver {
   PointDofs dofs;
 
  private:
-  void rebuild_incidence(const std::vector<ElementSystem::Key>& old_keys);
+  void rebuild_groups(const std::vector<ElementSystem::Key>& old_keys);
+  template <MaterialModel M>
+  double update_groups(double dt);
   std::string name_;
   Material mat_;
   double delta_, skin_;
   ElementRules rules_;
-  bool full_ = false, finalized_ = false;
+  bool full_ = false, finalized_ = false, grouped_ = false;
   StressMemory memory_ = StressMemory::elements;
   double gravity_[2] = {0, 0};
   double alpha_ = 0;
   CandidateList cand_;
   ContactLists contacts_, touching_;
+  ContactChanges changes_;
   ElementSystem elems_;
-  // Per element, for the current element set.
-  std::vector<std::array<double, 6>> elem_force_;
-  std::vector<Stress> elem_stress_;
-  std::vector<std::array<double, 3>> elem_deps_;
-  std::vector<double> elem_dgamma_;
-  // Particle -> (3 e + corner) incidences, in element order, for the gather.
-  std::vector<int> inc_start_, inc_;
+  // The force computation works on groups: the copies of one triangle (ElementSystem::leaders)
+  // that hold the same stress, computed once and counted mult times. Per group: its corners from
+  // the smallest, copies, N, its first element, and its stress (and the next step's).
+  std::vector<std::array<int, 3>> group_tri_;
+  std::vector<int> group_mult_, group_n_, group_key_;
+  std::vector<Stress> group_stress_, group_stress_next_;
+  std::vector<int> elem_group_;  // the group of each element
+  // Per chunk of kChunk particles, entries 2 g + (1 if the chunk owns g) of the groups with a
+  // corner in it, in group order; and each particle's element count (copies included).
+  std::vector<int> chunk_start_, chunk_entry_, elem_count_;
+  std::vector<Stress> particle_stress_old_;  // StressMemory::particles only
   std::vector<int> no_dashpot_;  // particles carry no viscous boundary yet: all -1
   MotionSums works_;  // accumulated works of the motion update
   double plastic_ = 0;
