@@ -143,3 +143,66 @@ TEST(PcmmElements, GapOfHalfTurnOrMoreSpansNoTriangle) {
   for (const auto& k : c.elems.keys()) EXPECT_TRUE(gap_below_180(c.x.data(), k[0], k[1], k[2]));
   EXPECT_EQ(c.elems.size(), 3);  // one per host, all counter-clockwise
 }
+
+namespace {
+// The orientation determinant as the builder once computed it: differences from the host, then
+// two rounded products. `volatile` keeps each product rounded (no fused multiply-add).
+int naive_orientation(const std::vector<double>& x, int a, int b, int c) {
+  volatile double abx = x[2 * b] - x[2 * a], aby = x[2 * b + 1] - x[2 * a + 1];
+  volatile double acx = x[2 * c] - x[2 * a], acy = x[2 * c + 1] - x[2 * a + 1];
+  volatile double p = abx * acy, q = aby * acx;
+  return (p > q) - (p < q);
+}
+}  // namespace
+
+// METHOD.md 3 "Subtlety", decided exactly (CGAL's filtered orientation). Three points on the
+// line y = 3x, with x chosen so that 3x is a double (checked: fma(3, x, -y) is 0 only when
+// y = 3x exactly): host a between b and c, so both gaps at a are exactly 180 degrees and neither
+// spans a triangle. Rounding the host-relative differences makes the naive determinant claim one
+// of the two gaps is below 180 (a zero-area "element" on a straight row of particles).
+TEST(PcmmElements, ExactHalfTurnOnCollinearPointsIsNotBelow180) {
+  const double xs[3] = {0x1.cedaa715b05a8p-2, -0x1.872b04933e8f8p+1, 0x1.03f304558a530p+4};  // a, b, c
+  std::vector<double> x;
+  for (double v : xs) {
+    x.insert(x.end(), {v, 3 * v});
+    ASSERT_EQ(std::fma(3.0, v, -3 * v), 0.0);  // y = 3x exactly: the three points are collinear
+  }
+  EXPECT_FALSE(gap_below_180(x.data(), 0, 1, 2));
+  EXPECT_FALSE(gap_below_180(x.data(), 0, 2, 1));
+  EXPECT_EQ(naive_orientation(x, 0, 1, 2), 1);  // the naive test would take this gap for < 180
+}
+
+// Near-degenerate (Kettner et al.'s classroom example): p is 9 units in the last place above the
+// line through q = (12, 12) and r = (24, 24), so (p, q, r) is exactly counter-clockwise, by
+// 108 x 2^-53 in the determinant. The exact test says so for each rotation, as every copy of a
+// triangle must agree on it; the naive one calls the rotation (r, p, q) collinear.
+TEST(PcmmElements, OrientationIsTheSameForEveryRotationOfATriangle) {
+  const std::vector<double> x = {0.5, 0.5 + 9 * 0x1p-53, 12, 12, 24, 24};  // p, q, r
+  EXPECT_TRUE(gap_below_180(x.data(), 0, 1, 2));
+  EXPECT_TRUE(gap_below_180(x.data(), 1, 2, 0));
+  EXPECT_TRUE(gap_below_180(x.data(), 2, 0, 1));
+  EXPECT_FALSE(gap_below_180(x.data(), 0, 2, 1));
+  EXPECT_EQ(naive_orientation(x, 0, 1, 2), 1);
+  EXPECT_EQ(naive_orientation(x, 2, 0, 1), 0);  // where floating point fails
+}
+
+// The conditions P1-P3 are one triangle's, whichever copy asks: (a, b, c), (b, c, a) and
+// (c, a, b) get the same answer even on a threshold. Radii 0.1, 0.2 and 0.3 have a mean that
+// depends on the order of the sum ((0.1 + 0.2) + 0.3 != (0.2 + 0.3) + 0.1 in doubles), and edge
+// 0-1 is cut so that its squared length lies between the two P3 limits that the two orders give:
+// summed from each host, the copies would disagree about P3.
+TEST(PcmmElements, ConditionsDoNotDependOnTheHost) {
+  ASSERT_NE((0.1 + 0.2) + 0.3, (0.2 + 0.3) + 0.1);
+  Cloud c;
+  c.rules.delta = 1.0;
+  const double L = 0x1.999999999999ap-4;  // about 0.1; L^2 is between the two limits
+  c.add(0, 0, 0.1);
+  c.add(L, 0, 0.2);
+  c.add(L / 2, 0.12, 0.3);  // angles 67, 67 and 45 degrees: only P3 is in question
+  const auto limit2 = [](double sum) { const double l = 0.5 * sum / 3; return l * l; };
+  ASSERT_GT(L * L, std::min(limit2((0.1 + 0.2) + 0.3), limit2((0.2 + 0.3) + 0.1)));
+  ASSERT_LT(L * L, std::max(limit2((0.1 + 0.2) + 0.3), limit2((0.2 + 0.3) + 0.1)));
+  const bool h = element_conditions_hold(c.x.data(), c.r.data(), 0, 1, 2, c.rules);
+  EXPECT_EQ(element_conditions_hold(c.x.data(), c.r.data(), 1, 2, 0, c.rules), h);
+  EXPECT_EQ(element_conditions_hold(c.x.data(), c.r.data(), 2, 0, 1, c.rules), h);
+}
