@@ -117,8 +117,10 @@ int touching_of(int i, const int* cand, int m, const double* x, const double* r,
   int k = 0;
   for (int c = 0; c < m; ++c) {
     const int j = cand[c];
-    if (!touching(x, r, i, j, delta)) continue;  // the header's exact test: contacts are a subset of touching
-    const double dx = x[2 * j] - xi, dy = x[2 * j + 1] - yi, d2 = dx * dx + dy * dy;
+    // The header's exact test, touching(x, r, i, j, delta), on the same differences: contacts are
+    // a subset of touching.
+    const double dx = x[2 * j] - xi, dy = x[2 * j + 1] - yi, d2 = dx * dx + dy * dy, s = r[i] + r[j] + delta;
+    if (!(d2 < s * s)) continue;
     touch[k] = j;
     Nbr& e = nb[k++];
     e.id = j;
@@ -135,19 +137,28 @@ int touching_of(int i, const int* cand, int m, const double* x, const double* r,
 
 // One particle's contact list (see build_contact_lists) from its k touching neighbours nb:
 // writes the ids into out, returns their count.
-int contacts_of(Nbr* nb, int k, int* out) {
+int contacts_of(const Nbr* nb, int k, int* out) {
   if (k == 0) return 0;
 
-  // Counter-clockwise from -180 degrees (exclusive) by pseudo-angle, ties by index.
-  auto before = [](const Nbr& a, const Nbr& b) { return a.p < b.p || (a.p == b.p && a.id < b.id); };
+  // Counter-clockwise from -180 degrees (exclusive) by pseudo-angle, ties by index. The list is
+  // sorted as positions o[] into nb (moving ints, not the neighbours).
+  auto before = [nb](int a, int b) { return nb[a].p < nb[b].p || (nb[a].p == nb[b].p && nb[a].id < nb[b].id); };
+  int ord[64];
+  std::vector<int> big_o;  // only for pathological rows longer than 64 (huge delta); never in the hot path
+  int* o = ord;
+  if (k > 64) {
+    big_o.resize(k);
+    o = big_o.data();
+  }
+  for (int q = 0; q < k; ++q) o[q] = q;
   if (k > 24) {
-    std::sort(nb, nb + k, before);
+    std::sort(o, o + k, before);
   } else {
     for (int a = 1; a < k; ++a) {
-      const Nbr v = nb[a];
+      const int v = o[a];
       int q = a;
-      for (; q > 0 && before(v, nb[q - 1]); --q) nb[q] = nb[q - 1];
-      nb[q] = v;
+      for (; q > 0 && before(v, o[q - 1]); --q) o[q] = o[q - 1];
+      o[q] = v;
     }
   }
 
@@ -155,15 +166,16 @@ int contacts_of(Nbr* nb, int k, int* out) {
   // neighbour the wrap pair is (a, a) with dp = 4: a 360-degree gap, nothing to prune.
   double key[64];
   double* keys = k <= 64 ? key : nullptr;
-  std::vector<double> big;  // only for pathological rows longer than 64 (huge delta); never in the hot path
+  std::vector<double> big;
   if (!keys) {
     big.resize(k);
     keys = big.data();
   }
   auto gap_key = [&](int q) {
     const int s = q + 1 == k ? 0 : q + 1;
-    const double dp = nb[s].p - nb[q].p + (q + 1 == k ? 4.0 : 0.0);
-    return close_key(nb[q], nb[s], dp);
+    const Nbr &a = nb[o[q]], &b = nb[o[s]];
+    const double dp = b.p - a.p + (q + 1 == k ? 4.0 : 0.0);
+    return close_key(a, b, dp);
   };
   bool any = false;
   for (int q = 0; q < k; ++q) {
@@ -185,14 +197,15 @@ int contacts_of(Nbr* nb, int k, int* out) {
       if (keys[q] > best_key) best_key = keys[q], best = q;
     if (best < 0) break;
     const int a = best, b = best + 1 == k ? 0 : best + 1;
-    const int victim = nb[a].d2 != nb[b].d2 ? (nb[a].d2 > nb[b].d2 ? a : b) : (nb[a].id > nb[b].id ? a : b);
-    for (int q = victim; q + 1 < k; ++q) nb[q] = nb[q + 1], keys[q] = keys[q + 1];
+    const Nbr &na = nb[o[a]], &nbb = nb[o[b]];
+    const int victim = na.d2 != nbb.d2 ? (na.d2 > nbb.d2 ? a : b) : (na.id > nbb.id ? a : b);
+    for (int q = victim; q + 1 < k; ++q) o[q] = o[q + 1], keys[q] = keys[q + 1];
     --k;
     const int pred = victim == 0 ? k - 1 : victim - 1;  // k >= 1 here: a pair had two distinct members
     keys[pred] = gap_key(pred);
   }
 
-  for (int q = 0; q < k; ++q) out[q] = nb[q].id;
+  for (int q = 0; q < k; ++q) out[q] = nb[o[q]].id;
   return k;
 }
 

@@ -188,6 +188,9 @@ void ElementSystem::index_keys(int np) {
     }
     leader_[e] = lead;
   }
+  leader_list_.clear();
+  for (int e = 0; e < nk; ++e)
+    if (leader_[e] == e) leader_list_.push_back(e);
 }
 
 bool ElementSystem::update(const std::vector<double>& xs, const std::vector<double>& rs, const ContactLists& contacts,
@@ -207,13 +210,13 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   // counter-clockwise: the angle conditions are blind to a triangle that turned over in one step.
   // The copies of a triangle share one answer (the conditions do not depend on the host), so only
   // the leaders are evaluated.
-  const int ne = static_cast<int>(keys_.size());
+  const int ne = static_cast<int>(keys_.size()), nl = static_cast<int>(leader_list_.size());
   std::vector<char>& ok = ok_;
   ok.resize(ne);
   bool all_ok = true;
 #pragma omp parallel for schedule(static) reduction(&& : all_ok)
-  for (int e = 0; e < ne; ++e) {
-    if (leader_[e] != e) continue;
+  for (int q = 0; q < nl; ++q) {
+    const int e = leader_list_[q];
     ok[e] = holds(keys_[e]);
     all_ok = all_ok && ok[e];
   }

@@ -32,6 +32,11 @@ std::array<int, 3> canonical(const ElementSystem::Key& k) {
 
 bool same_bits(const Stress& a, const Stress& b) { return std::memcmp(&a, &b, sizeof(Stress)) == 0; }
 
+// Particles per chunk of the fused element update and gather: fixed (not a function of the thread
+// count, so the sums are the same on any number of threads), and large enough that few groups
+// straddle two chunks (those are computed by both).
+constexpr int kGatherChunk = 4096;
+
 // Per-particle sums of one chunk's gather: force, stress, strain increment, plastic increment.
 struct ChunkSums {
   std::vector<double> f, s, de, dg;
@@ -130,15 +135,17 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   }
   const int ng = static_cast<int>(group_tri_.size());
   group_stress_next_.resize(ng);
+  group_scale_.resize(ng);
+  for (int g = 0; g < ng; ++g) group_scale_[g] = static_cast<double>(group_mult_[g]) / group_n_[g];
   // Per chunk of particles, the groups with a corner in it, in group order: its gather. The
   // chunk of a group's smallest corner owns it (writes its stress, counts its plastic work).
-  const int nc = num_chunks(np);
+  const int nc = (np + kGatherChunk - 1) / kGatherChunk;
   chunk_start_.assign(nc + 1, 0);
   elem_count_.assign(np, 0);
   auto chunks_of = [](const std::array<int, 3>& t, int out[3]) {
     int k = 0;
     for (int c = 0; c < 3; ++c) {
-      const int ch = t[c] / kChunk;
+      const int ch = t[c] / kGatherChunk;
       if (std::find(out, out + k, ch) == out + k) out[k++] = ch;
     }
     return k;
@@ -208,7 +215,7 @@ double ParticleSolver::update_groups(double dt) {
   // order on any number of threads. A group with corners in two chunks is computed by both, to
   // the same bits, and stored by its owner; old stresses are read from one buffer and new ones
   // written to the other, so the order of chunks does not matter.
-  const int np = size(), nc = num_chunks(np);
+  const int np = size(), nc = (np + kGatherChunk - 1) / kGatherChunk;
   const bool memory = memory_ == StressMemory::elements;
   // P11 as printed reads the particle stresses of the last step: keep them while this step's are written.
   if (!memory) particle_stress_old_ = p.stress;
@@ -219,7 +226,7 @@ double ParticleSolver::update_groups(double dt) {
     static thread_local ChunkSums sums;
 #pragma omp for schedule(static)
     for (int ch = 0; ch < nc; ++ch) {
-      const int b0 = ch * kChunk, b1 = std::min(np, b0 + kChunk), nb = b1 - b0;
+      const int b0 = ch * kGatherChunk, b1 = std::min(np, b0 + kGatherChunk), nb = b1 - b0;
       sums.zero(nb);
       double* f = sums.f.data();
       double* sg = sums.s.data();
@@ -236,7 +243,7 @@ double ParticleSolver::update_groups(double dt) {
         const Stress old = memory ? group_stress_[g] : particle_mean(pstress, t);
         CstResult r;
         const CstGradients gr = cst_trial(xe, ve, old, mat_, dt, r);
-        const double mult = group_mult_[g], scale = mult / group_n_[g];
+        const double mult = group_mult_[g], scale = group_scale_[g];
         double dgamma = 0;
         if constexpr (M != MaterialModel::elastic) {
           const Stress trial = r.sigma;

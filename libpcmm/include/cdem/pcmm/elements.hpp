@@ -67,7 +67,7 @@ class ElementSystem {
   int find(int host, int b, int c) const;  // index of key (host, b, c), or -1
   void index_keys(int particles);
   std::vector<Key> keys_, previous_;
-  std::vector<int> n_, leader_, host_start_;
+  std::vector<int> n_, leader_, leader_list_, host_start_;
   std::vector<char> ok_;
   ContactLists last_contacts_, last_touching_;
   std::vector<Key> open_gaps_;  // candidate gaps that failed a condition last time, sorted

@@ -99,9 +99,10 @@ class ParticleSolver final : public Solver {
   // the smallest, copies, N, its first element, and its stress (and the next step's).
   std::vector<std::array<int, 3>> group_tri_;
   std::vector<int> group_mult_, group_n_, group_key_;
+  std::vector<double> group_scale_;  // mult / N: the force scale of the group (P14, times its copies)
   std::vector<Stress> group_stress_, group_stress_next_;
   std::vector<int> elem_group_;  // the group of each element
-  // Per chunk of kChunk particles, entries 2 g + (1 if the chunk owns g) of the groups with a
+  // Per chunk of particles (kGatherChunk), entries 2 g + (1 if the chunk owns g) of the groups with a
   // corner in it, in group order; and each particle's element count (copies included).
   std::vector<int> chunk_start_, chunk_entry_, elem_count_;
   std::vector<Stress> particle_stress_old_;  // StressMemory::particles only
