@@ -37,6 +37,44 @@ bool same_bits(const Stress& a, const Stress& b) { return std::memcmp(&a, &b, si
 // straddle two chunks (those are computed by both).
 constexpr int kGatherChunk = 4096;
 
+// One batch of groups in lanes (structure of arrays, so that the kernel runs as a vector loop).
+constexpr int kLanes = 8;
+struct Batch {
+  double x[6][kLanes], v[6][kLanes];  // corner positions and velocities
+  double s[4][kLanes];                // old stress in, new stress out
+  double b[3][kLanes], c[3][kLanes], de[3][kLanes], area2[kLanes], dg[kLanes], scale[kLanes];
+  double f[6][kLanes];
+};
+
+// The shared kernel lane by lane: the trial stress (cst_trial), and the nodal forces from the
+// corrected stresses (cst_forces). `restrict` tells the compiler the batch is not the material,
+// which is what lets it vectorize the loops.
+void batch_trial(Batch& __restrict bt, const Material& m, double dt) {
+  for (int l = 0; l < kLanes; ++l) {
+    const double xe[6] = {bt.x[0][l], bt.x[1][l], bt.x[2][l], bt.x[3][l], bt.x[4][l], bt.x[5][l]};
+    const double ve[6] = {bt.v[0][l], bt.v[1][l], bt.v[2][l], bt.v[3][l], bt.v[4][l], bt.v[5][l]};
+    const Stress old{bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
+    CstResult r;
+    const CstGradients gr = cst_trial(xe, ve, old, m, dt, r);
+    bt.b[0][l] = gr.b[0], bt.b[1][l] = gr.b[1], bt.b[2][l] = gr.b[2];
+    bt.c[0][l] = gr.c[0], bt.c[1][l] = gr.c[1], bt.c[2][l] = gr.c[2];
+    bt.de[0][l] = r.deps[0], bt.de[1][l] = r.deps[1], bt.de[2][l] = r.deps[2];
+    bt.s[0][l] = r.sigma.xx, bt.s[1][l] = r.sigma.yy, bt.s[2][l] = r.sigma.xy, bt.s[3][l] = r.sigma.zz;
+    bt.area2[l] = r.twice_area;
+  }
+}
+
+void batch_forces(Batch& __restrict bt) {
+  for (int l = 0; l < kLanes; ++l) {
+    const CstGradients gr{{bt.b[0][l], bt.b[1][l], bt.b[2][l]}, {bt.c[0][l], bt.c[1][l], bt.c[2][l]}, 0};
+    CstResult r;
+    r.sigma = {bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
+    cst_forces(gr, bt.scale[l], r);
+    bt.f[0][l] = r.f[0], bt.f[1][l] = r.f[1], bt.f[2][l] = r.f[2];
+    bt.f[3][l] = r.f[3], bt.f[4][l] = r.f[4], bt.f[5][l] = r.f[5];
+  }
+}
+
 // Per-particle sums of one chunk's gather: force, stress, strain increment, plastic increment.
 struct ChunkSums {
   std::vector<double> f, s, de, dg;
@@ -224,6 +262,7 @@ double ParticleSolver::update_groups(double dt) {
 #pragma omp parallel
   {
     static thread_local ChunkSums sums;
+    Batch bt;  // on the stack, where the vector loops can keep it
 #pragma omp for schedule(static)
     for (int ch = 0; ch < nc; ++ch) {
       const int b0 = ch * kGatherChunk, b1 = std::min(np, b0 + kGatherChunk), nb = b1 - b0;
@@ -233,34 +272,49 @@ double ParticleSolver::update_groups(double dt) {
       double* de = sums.de.data();
       double* dg = sums.dg.data();
       double plastic = 0;
-      for (int q = chunk_start_[ch]; q < chunk_start_[ch + 1]; ++q) {
-        const int g = chunk_entry_[q] >> 1;
-        const bool own = chunk_entry_[q] & 1;
-        const int* t = group_tri_[g].data();
-        double xe[6], ve[6];
-        gather_corners(p.x.data(), t, xe);
-        gather_corners(p.v.data(), t, ve);
-        const Stress old = memory ? group_stress_[g] : particle_mean(pstress, t);
-        CstResult r;
-        const CstGradients gr = cst_trial(xe, ve, old, mat_, dt, r);
-        const double mult = group_mult_[g], scale = group_scale_[g];
-        double dgamma = 0;
-        if constexpr (M != MaterialModel::elastic) {
-          const Stress trial = r.sigma;
-          if (plastic_correction<M>(r.sigma, mat_, &dgamma) != YieldRegion::elastic && own)
-            plastic += 0.5 * r.twice_area * scale * plastic_work_density(trial, r.sigma, mat_);
+      // Batches of kLanes groups: gathered into lanes, updated lane by lane in the compiler's
+      // vector loops over the inline kernel (every group, the padding of a short last batch
+      // included, goes through the same code, so its bits do not depend on where it falls), then
+      // added to the chunk's particles in group order.
+      for (int q0 = chunk_start_[ch]; q0 < chunk_start_[ch + 1]; q0 += kLanes) {
+        const int nl = std::min(kLanes, chunk_start_[ch + 1] - q0);
+        for (int l = 0; l < kLanes; ++l) {
+          const int g = chunk_entry_[q0 + std::min(l, nl - 1)] >> 1;
+          const int* t = group_tri_[g].data();
+          for (int c = 0; c < 3; ++c) {
+            bt.x[2 * c][l] = p.x[2 * t[c]], bt.x[2 * c + 1][l] = p.x[2 * t[c] + 1];
+            bt.v[2 * c][l] = p.v[2 * t[c]], bt.v[2 * c + 1][l] = p.v[2 * t[c] + 1];
+          }
+          const Stress old = memory ? group_stress_[g] : particle_mean(pstress, t);
+          bt.s[0][l] = old.xx, bt.s[1][l] = old.yy, bt.s[2][l] = old.xy, bt.s[3][l] = old.zz;
+          bt.scale[l] = group_scale_[g];
         }
-        cst_forces(gr, scale, r);
-        if (own) group_stress_next_[g] = r.sigma;
-        for (int c = 0; c < 3; ++c) {
-          const int i = t[c] - b0;
-          if (i < 0 || i >= nb) continue;
-          f[2 * i] += r.f[2 * c];
-          f[2 * i + 1] += r.f[2 * c + 1];
-          sg[4 * i] += mult * r.sigma.xx, sg[4 * i + 1] += mult * r.sigma.yy;
-          sg[4 * i + 2] += mult * r.sigma.xy, sg[4 * i + 3] += mult * r.sigma.zz;
-          for (int k = 0; k < 3; ++k) de[3 * i + k] += mult * r.deps[k];
-          if constexpr (M != MaterialModel::elastic) dg[i] += mult * dgamma;
+        batch_trial(bt, mat_, dt);
+        if constexpr (M != MaterialModel::elastic) {
+          for (int l = 0; l < nl; ++l) {
+            Stress sig{bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
+            const Stress trial = sig;
+            bt.dg[l] = 0;
+            if (plastic_correction<M>(sig, mat_, &bt.dg[l]) != YieldRegion::elastic && (chunk_entry_[q0 + l] & 1))
+              plastic += 0.5 * bt.area2[l] * bt.scale[l] * plastic_work_density(trial, sig, mat_);
+            bt.s[0][l] = sig.xx, bt.s[1][l] = sig.yy, bt.s[2][l] = sig.xy, bt.s[3][l] = sig.zz;
+          }
+        }
+        batch_forces(bt);
+        for (int l = 0; l < nl; ++l) {
+          const int g = chunk_entry_[q0 + l] >> 1;
+          if (chunk_entry_[q0 + l] & 1) group_stress_next_[g] = {bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
+          const int* t = group_tri_[g].data();
+          const double mult = group_mult_[g];
+          for (int c = 0; c < 3; ++c) {
+            const int i = t[c] - b0;
+            if (i < 0 || i >= nb) continue;
+            f[2 * i] += bt.f[2 * c][l];
+            f[2 * i + 1] += bt.f[2 * c + 1][l];
+            for (int k = 0; k < 4; ++k) sg[4 * i + k] += mult * bt.s[k][l];
+            for (int k = 0; k < 3; ++k) de[3 * i + k] += mult * bt.de[k][l];
+            if constexpr (M != MaterialModel::elastic) dg[i] += mult * bt.dg[l];
+          }
         }
       }
       plastic_c[ch] = plastic;
