@@ -11,6 +11,7 @@
 //                                     every N and the force groups
 //   BM_FemStepSameNodes/<threads>     a whole FEM block step at about the same node count: 200 x 200
 //                                     cells, 40,401 nodes, 80,000 triangles, elastic
+//   BM_BuilderPredicate/<predicate>   the cost of the builder's exact predicates (see below)
 //   BM_PcmmPhase/<phase>/<threads>    one phase of the step with no contact change:
 //                                     0 candidate lists (a forced rebuild; in a run only when a
 //                                       particle moved half the skin)
@@ -104,10 +105,9 @@ void BM_FemStepSameNodes(benchmark::State& st) {
   b.add_block("column", rectangle_mesh(0, 0, 20, 20, 200, 200, MeshPattern::alternating), rock());
   for (int n : b.side_nodes(0, "bottom", 1e-9)) b.fix(n, 0), b.fix(n, 1);
   b.finalize();
-  unsigned seed = 12345;
-  for (double& v : b.v) {
-    seed = seed * 1664525u + 1013904223u;
-    v = 1e-4 * (static_cast<double>(seed >> 8) / (1 << 24) - 0.5);
+  for (int i = 0; i < b.num_nodes(); ++i) {  // the particles' velocity field
+    b.v[2 * i] = 1e-4 * std::sin(0.37 * i);
+    b.v[2 * i + 1] = 1e-4 * std::cos(0.91 * i);
   }
   run_steps(st, b, b.num_nodes(), 100, "node_steps_per_s");
   st.counters["nodes"] = b.num_nodes();
@@ -146,6 +146,36 @@ BENCHMARK(BM_PcmmPhase)
     ->ArgNames({"phase", "threads"})
     ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {1, 2}})
     ->UseRealTime();
+
+// The builder's predicates over every element of the lattice (316,808 triangles), one thread:
+// 0 CGAL's filtered exact orientation (gap_below_180), 1 the same determinant in plain floating
+// point (the hand-written test it replaced), 2 the conditions P1-P3 (element_conditions_hold).
+void BM_BuilderPredicate(benchmark::State& st) {
+  set_threads(1);
+  ParticleSolver s = make_solver();
+  const ElementRules rules = s.rules();
+  const auto& keys = s.elements().keys();
+  const double* x = s.p.x.data();
+  for (auto _ : st) {
+    long yes = 0;
+    for (const auto& k : keys) {
+      switch (st.range(0)) {
+        case 0: yes += gap_below_180(x, k[0], k[1], k[2]); break;
+        case 1: {
+          const double abx = x[2 * k[1]] - x[2 * k[0]], aby = x[2 * k[1] + 1] - x[2 * k[0] + 1];
+          const double acx = x[2 * k[2]] - x[2 * k[0]], acy = x[2 * k[2] + 1] - x[2 * k[0] + 1];
+          yes += abx * acy - aby * acx > 0;
+          break;
+        }
+        default: yes += element_conditions_hold(x, s.p.radius.data(), k[0], k[1], k[2], rules); break;
+      }
+    }
+    benchmark::DoNotOptimize(yes);
+  }
+  st.counters["predicates_per_s"] =
+      benchmark::Counter(static_cast<double>(keys.size()) * st.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_BuilderPredicate)->ArgNames({"predicate"})->Arg(0)->Arg(1)->Arg(2)->UseRealTime();
 
 }  // namespace
 

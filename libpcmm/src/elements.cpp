@@ -24,17 +24,9 @@ struct AngleWindow {
 };
 
 AngleWindow window(const ElementRules& r) {
-  // The cosines of the last rules seen, per thread: the conditions run for every element every
-  // step, and two cosines per call were 3% of a run.
-  thread_local double min_deg = -1, max_deg = -1;
-  thread_local AngleWindow w{};
-  if (r.min_angle_deg != min_deg || r.max_angle_deg != max_deg) {
-    constexpr double deg = std::numbers::pi / 180;
-    min_deg = r.min_angle_deg, max_deg = r.max_angle_deg;
-    const double lo = std::cos(max_deg * deg), hi = std::cos(min_deg * deg);
-    w = {lo, hi, lo * lo, hi * hi};
-  }
-  return w;
+  constexpr double deg = std::numbers::pi / 180;
+  const double lo = std::cos(r.max_angle_deg * deg), hi = std::cos(r.min_angle_deg * deg);
+  return {lo, hi, lo * lo, hi * hi};
 }
 
 // dot = u . v, nn = |u|^2 |v|^2.
@@ -62,21 +54,19 @@ bool same_row(const ContactLists& a, const ContactLists& b, int i) {
 
 }  // namespace
 
-// The three copies of a triangle, (a, b, c), (b, c, a) and (c, a, b), are one triangle: the
-// conditions are evaluated from its smallest corner, so that every copy gets the same answer to
-// the last bit (rounding depends on the order of the corners).
-void canonical(int& a, int& b, int& c) {
-  if (b < a && b < c) {
-    const int t = a;
-    a = b, b = c, c = t;
-  } else if (c < a && c < b) {
-    const int t = c;
-    c = b, b = a, a = t;
-  }
+std::array<int, 3> canonical_triangle(const std::array<int, 3>& k) {
+  const int m = k[0] < k[1] ? (k[0] < k[2] ? 0 : 2) : (k[1] < k[2] ? 1 : 2);
+  return {k[m], k[(m + 1) % 3], k[(m + 2) % 3]};
 }
 
-bool element_conditions_hold(const double* x, const double* r, int a, int b, int c, const ElementRules& rules) {
-  canonical(a, b, c);
+namespace {
+// element_conditions_hold with the angle window computed once by the caller (two cosines per call
+// were 3% of a run: the conditions run for every triangle every step).
+bool conditions_hold(const double* x, const double* r, int a0, int b0, int c0, const ElementRules& rules,
+                     const AngleWindow& w) {
+  // From the smallest corner, so that every copy of the triangle gets the same answer to the last
+  // bit (rounding depends on the order of the corners).
+  const auto [a, b, c] = canonical_triangle({a0, b0, c0});
   const double abx = x[2 * b] - x[2 * a], aby = x[2 * b + 1] - x[2 * a + 1];
   const double acx = x[2 * c] - x[2 * a], acy = x[2 * c + 1] - x[2 * a + 1];
   const double bcx = x[2 * c] - x[2 * b], bcy = x[2 * c + 1] - x[2 * b + 1];
@@ -88,9 +78,13 @@ bool element_conditions_hold(const double* x, const double* r, int a, int b, int
   const double lmin = rules.min_edge_factor * (r[a] + r[b] + r[c]) / 3, l2 = lmin * lmin;
   if (!(ab2 > l2) || !(ac2 > l2) || !(bc2 > l2)) return false;
   // P2: each interior angle in (30, 150) degrees.
-  const AngleWindow w = window(rules);
   return angle_ok(abx * acx + aby * acy, ab2 * ac2, w) && angle_ok(-(abx * bcx + aby * bcy), ab2 * bc2, w) &&
          angle_ok(acx * bcx + acy * bcy, ac2 * bc2, w);
+}
+}  // namespace
+
+bool element_conditions_hold(const double* x, const double* r, int a, int b, int c, const ElementRules& rules) {
+  return conditions_hold(x, r, a, b, c, rules, window(rules));
 }
 
 bool gap_below_180(const double* x, int a, int b, int c) {
@@ -202,8 +196,9 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   const double* r = rs.data();
   const int np = static_cast<int>(rs.size());
   const bool have_last = updated_ && !full;
+  const AngleWindow w = window(rules);
   auto holds = [&](const Key& k) {
-    return gap_below_180(x, k[0], k[1], k[2]) && element_conditions_hold(x, r, k[0], k[1], k[2], rules);
+    return conditions_hold(x, r, k[0], k[1], k[2], rules, w) && gap_below_180(x, k[0], k[1], k[2]);
   };
 
   // (3) Deletion: every element is checked every step. Besides P1-P3 an element must still be

@@ -24,12 +24,6 @@ Stress particle_mean(const Stress* ps, const int t[3]) {
           (s0.zz + s1.zz + s2.zz) / 3};
 }
 
-// (a, b, c) rotated to start at its smallest index (the same counter-clockwise triangle).
-std::array<int, 3> canonical(const ElementSystem::Key& k) {
-  const int m = k[0] < k[1] ? (k[0] < k[2] ? 0 : 2) : (k[1] < k[2] ? 1 : 2);
-  return {k[m], k[(m + 1) % 3], k[(m + 2) % 3]};
-}
-
 bool same_bits(const Stress& a, const Stress& b) { return std::memcmp(&a, &b, sizeof(Stress)) == 0; }
 
 // Particles per chunk of the fused element update and gather: fixed (not a function of the thread
@@ -141,7 +135,7 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   std::vector<int> first(ne, -1), next, renumber(old_stress.size(), -1);
   auto open_group = [&](int e, int L, int last, const Stress& st) {
     const int g = static_cast<int>(group_tri_.size());
-    group_tri_.push_back(canonical(keys[e]));
+    group_tri_.push_back(canonical_triangle(keys[e]));
     group_mult_.push_back(0);
     group_n_.push_back(elems_.n()[L]);
     group_key_.push_back(e);
@@ -162,7 +156,7 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
       if (r < 0) r = open_group(e, L, last, old_stress[old_group[j]]);
       g = r;
     } else {
-      const std::array<int, 3> t = canonical(keys[e]);
+      const std::array<int, 3> t = canonical_triangle(keys[e]);
       const Stress st = particle_mean(p.stress.data(), t.data());
       g = first[L];
       while (g >= 0 && !same_bits(group_stress_[g], st)) g = next[g];

@@ -22,6 +22,10 @@ struct ElementRules {
 // the triangle's smallest corner, so (a, b, c), (b, c, a) and (c, a, b) get the same answer.
 bool element_conditions_hold(const double* x, const double* r, int a, int b, int c, const ElementRules& rules);
 
+// The triangle (a, b, c) rotated to start at its smallest particle: the same counter-clockwise
+// triangle, and the same for its three copies (a, b, c), (b, c, a) and (c, a, b).
+std::array<int, 3> canonical_triangle(const std::array<int, 3>& t);
+
 // Host a's counter-clockwise neighbours n_i, n_i+1 may span a triangle only when the
 // counter-clockwise gap from n_i to n_i+1 seen from a is below 180 degrees (METHOD.md 3,
 // "Subtlety"): a gap of 180 or more has nothing on that side. The test is CGAL's exact
