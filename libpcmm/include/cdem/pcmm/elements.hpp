@@ -42,9 +42,9 @@ class ElementSystem {
 
   // One step of METHOD.md 1 (3) and (4): deletes the elements that fail P1-P3, then creates the
   // candidates of the hosts' contact lists that pass them and are new. With `full` every host is
-  // examined and every N recomputed; otherwise only the hosts whose contact list changed since the last update, and the
-  // candidate gaps that failed last time (their geometry may have changed), which gives exactly
-  // the same element system (a test proves it). `changes` says which rows of the lists changed
+  // examined and every N recomputed; otherwise only the hosts whose contact list changed since
+  // the last update, and the candidate gaps that failed last time (their geometry may have
+  // changed), which gives exactly the same element system (a test proves it). `changes` says which rows of the lists changed
   // since the last update (update_contact_lists gives it); when no row changed, no element fails
   // and no failed gap now passes, the update returns at once and the system is untouched.
   // Returns true if the element set or some N changed.

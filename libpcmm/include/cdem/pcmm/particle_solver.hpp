@@ -39,7 +39,8 @@ class ParticleSolver final : public Solver {
   void fix(int particle, int comp) { dofs.fix(particle, comp); }
   int add_velocity_function(const VelocityFunction& f) { return dofs.add_function(f); }
   void prescribe_velocity(int particle, int comp, int function) { dofs.prescribe(particle, comp, function); }
-  // The reference path of the exact-skip test: examine every host every step.
+  // The reference path of the exact-skip test: every step, examine every host, recompute every N
+  // and rebuild the force groups (the skip path does each only where contacts changed).
   void set_full_rebuild(bool full) { full_ = full; }
   void set_stress_memory(StressMemory m) { memory_ = m; }
   ElementRules& rules() { return rules_; }
