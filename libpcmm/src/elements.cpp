@@ -240,7 +240,11 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   for (int e = 0; e < ne; ++e) (ok[e] ? kept : deleted).push_back(keys_[e]);
 
   // (4) Creation from the candidate gaps of the hosts to examine, per chunk of hosts.
-  auto exists = [&](const Key& k) { return std::binary_search(kept.begin(), kept.end(), k); };
+  // A kept element: found in its host's row of the (not yet updated) keys, and not deleted.
+  auto exists = [&](const Key& k) {
+    const int e = find(k[0], k[1], k[2]);
+    return e >= 0 && ok[e];
+  };
   auto examine = [&](int a, int b, int c, std::vector<Key>& created, std::vector<Key>& open) {
     const Key k{a, b, c};
     if (exists(k)) return;
@@ -301,19 +305,27 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
     while (j < old_keys.size() && old_keys[j] < keys_[e]) ++j;
     if (j < old_keys.size() && old_keys[j] == keys_[e]) was[e] = static_cast<int>(j);
   }
+  index_keys(np);
+  // N is the triangle's (clique_size is symmetric in its three particles): each leader's is
+  // computed, and its copies take it.
   std::vector<int> n_new(nk);
+  const int nl_new = static_cast<int>(leader_list_.size());
+#pragma omp parallel for schedule(static)
+  for (int q = 0; q < nl_new; ++q) {
+    const int e = leader_list_[q];
+    const Key& k = keys_[e];
+    bool recompute = full || was[e] < 0 || row_changed[k[0]] || row_changed[k[1]] || row_changed[k[2]];
+    for (int t = touching_lists.start[k[0]]; t < touching_lists.start[k[0] + 1] && !recompute; ++t)
+      recompute = row_changed[touching_lists.nbr[t]];
+    n_new[e] = recompute ? clique_size(touching_lists, k[0], k[1], k[2]) : n_[was[e]];
+  }
   bool n_changed = false;
 #pragma omp parallel for schedule(static) reduction(|| : n_changed)
   for (int e = 0; e < nk; ++e) {
-    const Key& k = keys_[e];
-    bool recompute = full || was[e] < 0 || row_changed[k[0]] || row_changed[k[1]] || row_changed[k[2]];
-    for (int q = touching_lists.start[k[0]]; q < touching_lists.start[k[0] + 1] && !recompute; ++q)
-      recompute = row_changed[touching_lists.nbr[q]];
-    n_new[e] = recompute ? clique_size(touching_lists, k[0], k[1], k[2]) : n_[was[e]];
+    if (leader_[e] != e) n_new[e] = n_new[leader_[e]];
     n_changed = n_changed || was[e] < 0 || n_new[e] != n_[was[e]];
   }
   n_ = std::move(n_new);
-  index_keys(np);
   updated_ = true;
   return changed_set || n_changed;
 }
