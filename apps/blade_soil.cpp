@@ -18,6 +18,7 @@
 //                        at rest), so the soil's step grows by sqrt(S); reports the added mass
 //                        and the kinetic / strain energy ratio
 //   --t-end T            a shorter window than the scene's
+//   --geostatic-t T      the geostatic stage's longest time (scene: cutting.geostatic.t_max)
 //
 // Sample runs:
 //   blade_soil --blade rigid --density-scale 25           the fastest full 30 s run
@@ -95,7 +96,7 @@ Cutting read_cutting(Params p, const Scene& s) {
 struct Overrides {
   std::string mode;
   int substeps = -1;
-  double density_scale = 0, t_end = 0;
+  double density_scale = 0, t_end = 0, geostatic_t = 0;
 };
 
 Overrides take_overrides(int& argc, char** argv) {
@@ -120,6 +121,7 @@ Overrides take_overrides(int& argc, char** argv) {
     } else if (a == "--substeps") o.substeps = static_cast<int>(number(value(), 0));
     else if (a == "--density-scale") o.density_scale = number(value(), 1);
     else if (a == "--t-end") o.t_end = number(value(), 1e-12);
+    else if (a == "--geostatic-t") o.geostatic_t = number(value(), 1e-12);
     else argv[out++] = argv[i];
   }
   argc = out;
@@ -167,6 +169,7 @@ int main(int argc, char** argv) {
     if (!ov.mode.empty()) cut.mode = ov.mode;
     if (ov.substeps >= 0) cut.substeps = ov.substeps;
     if (ov.density_scale > 0) cut.density_scale = ov.density_scale;
+    if (ov.geostatic_t > 0) cut.geo_t_max = cut.geo_quick_t_max = ov.geostatic_t;
     const double t_end = ov.t_end > 0 ? ov.t_end : opt.quick ? std::min(1.0, scene.quick_t_end) : scene.time.t_end;
     if (opt.quick && t_end > 1.0) throw InputError("--quick runs at most 1 s of simulated time");
 
