@@ -1,0 +1,354 @@
+#include "cdem/coupling/point_edge_contacts.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "cdem/coupling/point_edge.hpp"
+#include "cdem/fem/errors.hpp"
+#include "cdem/fem/parallel.hpp"
+
+namespace cdem::coupling {
+
+namespace {
+// A projection this close to an edge's end (as a fraction of its length) counts as at the end: the
+// shared vertex of two chained edges then belongs to exactly one of them whatever the round-off.
+constexpr double kEndTol = 1e-9;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+PointEdgeContacts::PointEdgeContacts(std::string name, const ContactLaw& law, double skin)
+    : name_(std::move(name)), law_(law), skin_(skin) {
+  if (!(law.kn > 0) || !(law.ks >= 0)) throw InputError(this->name() + ": K_n must be > 0 and K_s >= 0");
+  if (!(skin > 0)) throw InputError(this->name() + ": the skin must be > 0");
+}
+
+int PointEdgeContacts::source_of(std::vector<double>* x, std::vector<double>* v, std::vector<double>* f,
+                                 const std::vector<double>* m, const BlockSolver* b, const pcmm::ParticleSolver* p) {
+  for (std::size_t k = 0; k < sources_.size(); ++k)
+    if (sources_[k].x == x) return static_cast<int>(k);
+  sources_.push_back({x, v, f, m, "", b, p});
+  return static_cast<int>(sources_.size()) - 1;
+}
+
+int PointEdgeContacts::body_of(const void* solver, int block) {
+  const std::pair<const void*, int> key{solver, block};
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+    if (bodies_[k] == key) return static_cast<int>(k);
+  bodies_.push_back(key);
+  return static_cast<int>(bodies_.size()) - 1;
+}
+
+void PointEdgeContacts::add_particles(pcmm::ParticleSolver& ps) {
+  if (finalized_) throw std::logic_error("PointEdgeContacts::add_particles after finalize");
+  if (static_cast<int>(ps.f_con.size()) != 2 * ps.size())
+    throw std::logic_error("PointEdgeContacts::add_particles: finalize the particle solver first");
+  const int src = source_of(&ps.p.x, &ps.p.v, &ps.f_con, &ps.p.mass, nullptr, &ps);
+  const int body = body_of(&ps, -1);
+  for (int i = 0; i < ps.size(); ++i) {
+    point_src_.push_back(src), point_idx_.push_back(i), point_body_.push_back(body);
+    point_r_.push_back(ps.p.radius[i]);
+    point_area_.push_back(2 * ps.p.radius[i]);
+  }
+}
+
+void PointEdgeContacts::add_block_vertices(BlockSolver& b, int block) {
+  if (finalized_) throw std::logic_error("PointEdgeContacts::add_block_vertices after finalize");
+  if (static_cast<int>(b.f_con.size()) != 2 * b.num_nodes())
+    throw std::logic_error("PointEdgeContacts::add_block_vertices: finalize the block solver first");
+  const int src = source_of(&b.x, &b.v, &b.f_con, &b.mass, &b, nullptr);
+  const int body = body_of(&b, block);
+  const BlockBoundary bb = block_boundary(b, block);
+  for (std::size_t k = 0; k < bb.vertex.size(); ++k) {
+    point_src_.push_back(src), point_idx_.push_back(bb.vertex[k]), point_body_.push_back(body);
+    point_r_.push_back(0.0);
+    point_area_.push_back(bb.tributary[k]);
+  }
+}
+
+void PointEdgeContacts::add_block_edges(BlockSolver& b, int block) {
+  if (finalized_) throw std::logic_error("PointEdgeContacts::add_block_edges after finalize");
+  if (static_cast<int>(b.f_con.size()) != 2 * b.num_nodes())
+    throw std::logic_error("PointEdgeContacts::add_block_edges: finalize the block solver first");
+  const int src = source_of(&b.x, &b.v, &b.f_con, &b.mass, &b, nullptr);
+  const int body = body_of(&b, block);
+  const BlockBoundary bb = block_boundary(b, block);
+  // Edge nodes of this block, one entry per solver node it uses.
+  std::vector<int> local(b.num_nodes(), -1);
+  auto node = [&](int n) {
+    if (local[n] < 0) {
+      local[n] = static_cast<int>(node_src_.size());
+      node_src_.push_back(src), node_idx_.push_back(n);
+    }
+    return local[n];
+  };
+  const int e0 = num_edges();
+  for (std::size_t k = 0; k < bb.edge.size(); ++k) {
+    edge_a_.push_back(node(bb.edge[k][0]));
+    edge_b_.push_back(node(bb.edge[k][1]));
+    edge_body_.push_back(body);
+    edge_prev_.push_back(bb.prev[k] >= 0 ? e0 + bb.prev[k] : -1);
+    edge_next_.push_back(bb.next[k] >= 0 ? e0 + bb.next[k] : -1);
+    edge_wall_.push_back(-1);
+    edge_local_.push_back(static_cast<int>(k));
+    edge_depth_.push_back(law_.depth > 0 ? law_.depth : 0.5 * bb.shortest_edge);
+  }
+}
+
+void PointEdgeContacts::add_wall(const Wall& w) {
+  if (finalized_) throw std::logic_error("PointEdgeContacts::add_wall after finalize");
+  if (!(std::hypot(w.to[0] - w.from[0], w.to[1] - w.from[1]) > 0))
+    throw InputError(name() + ": wall '" + w.name + "' has zero length");
+  const int src = source_of(&wall_x_, &wall_v_, &wall_f_, &wall_m_, nullptr, nullptr);
+  const int k = static_cast<int>(walls_.size());
+  walls_.push_back(w);
+  // The material lies left of from -> to; an edge's outward normal points right of i -> j, so the
+  // wall's edge runs to -> from.
+  for (const double* q : {w.to, w.from}) {
+    wall_x_.push_back(q[0]), wall_x_.push_back(q[1]);
+    wall_v_.push_back(0), wall_v_.push_back(0), wall_f_.push_back(0), wall_f_.push_back(0);
+    wall_m_.push_back(kInf);
+    node_src_.push_back(src), node_idx_.push_back(static_cast<int>(wall_m_.size()) - 1);
+  }
+  edge_a_.push_back(static_cast<int>(node_src_.size()) - 2);
+  edge_b_.push_back(static_cast<int>(node_src_.size()) - 1);
+  edge_body_.push_back(body_of(&walls_, k));
+  edge_prev_.push_back(-1), edge_next_.push_back(-1);
+  edge_wall_.push_back(k);
+  edge_local_.push_back(0);
+  edge_depth_.push_back(law_.depth);  // <= 0: set in finalize, from the points
+}
+
+void PointEdgeContacts::finalize() {
+  // A wall's default depth: the largest point size (a particle's radius, half a vertex's
+  // tributary length), deep enough for any spring's own penetration, shallow enough that only
+  // points near the wall are candidates.
+  double size = 0;
+  for (int p = 0; p < num_points(); ++p) size = std::max(size, point_r_[p] > 0 ? point_r_[p] : 0.5 * point_area_[p]);
+  for (int e = 0; e < num_edges(); ++e)
+    if (edge_wall_[e] >= 0 && !(edge_depth_[e] > 0)) edge_depth_[e] = size;
+  double depth = 0;
+  for (double d : edge_depth_) depth = std::max(depth, d);
+  point_reach_.resize(num_points());
+  for (int p = 0; p < num_points(); ++p) point_reach_[p] = point_r_[p] + depth;
+  finalized_ = true;
+  gather();
+  cand_.build({&px_, &point_reach_, &nx_, &edge_a_, &edge_b_, &point_body_, &edge_body_}, skin_);
+}
+
+void PointEdgeContacts::gather() {
+  const int np = num_points(), nn = static_cast<int>(node_src_.size());
+  px_.resize(2 * np), pv_.resize(2 * np), nx_.resize(2 * nn), nv_.resize(2 * nn);
+  for (int p = 0; p < np; ++p) {
+    const Source& s = sources_[point_src_[p]];
+    const int i = point_idx_[p];
+    for (int c = 0; c < 2; ++c) px_[2 * p + c] = (*s.x)[2 * i + c], pv_[2 * p + c] = (*s.v)[2 * i + c];
+  }
+  for (int n = 0; n < nn; ++n) {
+    const Source& s = sources_[node_src_[n]];
+    const int i = node_idx_[n];
+    for (int c = 0; c < 2; ++c) nx_[2 * n + c] = (*s.x)[2 * i + c], nv_[2 * n + c] = (*s.v)[2 * i + c];
+  }
+}
+
+void PointEdgeContacts::update_topology(const StepInfo& s) {
+  if (!finalized_) throw std::logic_error("PointEdgeContacts: finalize before the first step");
+  gather();
+  const EdgeSearchInput in{&px_, &point_reach_, &nx_, &edge_a_, &edge_b_, &point_body_, &edge_body_};
+  if (cand_.needs_rebuild(in)) cand_.build(in, skin_);
+  find_contacts(s);
+  first_ = false;
+}
+
+void PointEdgeContacts::find_contacts(const StepInfo& s) {
+  const auto& start = cand_.start();
+  const auto& index = cand_.index();
+  std::vector<PointEdgeContact> fresh, hits;
+  for (int p = 0; p < num_points(); ++p) {
+    if (start[p] == start[p + 1]) continue;
+    const double x = px_[2 * p], y = px_[2 * p + 1], R = point_r_[p];
+    hits.clear();
+    for (int k = start[p]; k < start[p + 1]; ++k) {
+      const int e = index[k];
+      if (edge_wall_[e] >= 0 && s.t >= walls_[edge_wall_[e]].removed_at) continue;  // a removed gate
+      const int a = edge_a_[e], b = edge_b_[e];
+      const double xa = nx_[2 * a], ya = nx_[2 * a + 1], xb = nx_[2 * b], yb = nx_[2 * b + 1];
+      const EdgeProjection pr = project_on_edge(x, y, xa, ya, xb, yb);
+      const double hi = edge_next_[e] >= 0 ? 1 - kEndTol : 1 + kEndTol;
+      PointEdgeContact c;
+      c.point = p, c.edge = e;
+      if (pr.wj >= -kEndTol && pr.wj < hi) {  // P17: the projection falls inside the edge
+        if (!(pr.d < R && pr.d > -edge_depth_[e])) continue;
+        const double L = std::hypot(xb - xa, yb - ya);
+        c.wj = std::clamp(pr.wj, 0.0, 1.0);
+        c.wi = 1 - c.wj;
+        c.nx = (yb - ya) / L, c.ny = -(xb - xa) / L;
+        c.d = pr.d;
+      } else if (R > 0 && pr.d > 0 && (pr.wj >= hi || edge_prev_[e] < 0)) {  // the wedge at an end vertex
+        const bool end = pr.wj >= hi;
+        const double vx = end ? xb : xa, vy = end ? yb : ya, dist = std::hypot(x - vx, y - vy);
+        if (!(dist < R && dist > 0)) continue;
+        c.at_vertex = true;
+        c.wi = end ? 0 : 1, c.wj = end ? 1 : 0;
+        c.nx = (x - vx) / dist, c.ny = (y - vy) / dist;
+        c.d = dist;
+      } else {
+        continue;
+      }
+      hits.push_back(c);
+    }
+    // Selection within each body (a body's edges are contiguous, so hits come grouped by body).
+    for (std::size_t g0 = 0; g0 < hits.size();) {
+      std::size_t g1 = g0;
+      while (g1 < hits.size() && edge_body_[hits[g1].edge] == edge_body_[hits[g0].edge]) ++g1;
+      int deepest = -1;  // the interior hit with the largest d, when the centre is inside the body
+      bool inside = false;
+      for (std::size_t h = g0; h < g1; ++h)
+        if (!hits[h].at_vertex) {
+          inside = inside || hits[h].d <= 0;
+          if (deepest < 0 || hits[h].d > hits[deepest].d) deepest = static_cast<int>(h);
+        }
+      for (std::size_t h = g0; h < g1; ++h) {
+        const PointEdgeContact& c = hits[h];
+        if (inside) {
+          if (static_cast<int>(h) == deepest) fresh.push_back(c);
+          continue;
+        }
+        if (c.at_vertex && c.wj == 1) {  // dropped if the edge after the vertex has the point inside
+          bool taken = false;
+          for (std::size_t q = g0; q < g1; ++q) taken = taken || (!hits[q].at_vertex && hits[q].edge == edge_next_[c.edge]);
+          if (taken) continue;
+        }
+        fresh.push_back(c);
+      }
+      g0 = g1;
+    }
+  }
+  // History by (point, edge): both lists are in (point, edge) order, so one merge walk carries the
+  // springs over; a new pair takes over the spring of its point on a chained edge it left.
+  std::vector<char> used(contacts_.size(), 0);
+  std::size_t j = 0;
+  for (PointEdgeContact& c : fresh) {
+    while (j < contacts_.size() && (contacts_[j].point < c.point || (contacts_[j].point == c.point && contacts_[j].edge < c.edge))) ++j;
+    if (j < contacts_.size() && contacts_[j].point == c.point && contacts_[j].edge == c.edge) {
+      c.spring = contacts_[j].spring;
+      used[j] = 1;
+      continue;
+    }
+    c.spring.broken = !first_;  // only contacts present at the start are bonded
+  }
+  // Hand-over, after every kept pair is marked: an old pair still in contact never hands over.
+  std::size_t q0 = 0;
+  for (PointEdgeContact& c : fresh) {
+    while (q0 < contacts_.size() && contacts_[q0].point < c.point) ++q0;
+    bool own = false;
+    for (std::size_t q = q0; q < contacts_.size() && contacts_[q].point == c.point; ++q)
+      own = own || contacts_[q].edge == c.edge;
+    if (own) continue;
+    for (std::size_t q = q0; q < contacts_.size() && contacts_[q].point == c.point; ++q) {
+      const int e = contacts_[q].edge;
+      if (used[q] || (e != edge_prev_[c.edge] && e != edge_next_[c.edge])) continue;
+      c.spring = contacts_[q].spring;
+      used[q] = 1;
+      break;
+    }
+  }
+  contacts_ = std::move(fresh);
+}
+
+void PointEdgeContacts::contact_forces(const StepInfo& s) {
+  // Springs (P19-P22) in parallel, each contact on its own; then the forces are added in contact
+  // order (P23, P24), so the sums are the same on any number of threads.
+  const SpringParams base = law_.spring(1.0);
+  const int nc = static_cast<int>(contacts_.size());
+  const auto slip = chunked_reduce<1>(nc, [&](int b, int e, std::array<double, 1>& acc) {
+    for (int k = b; k < e; ++k) {
+      PointEdgeContact& c = contacts_[k];
+      const int a = edge_a_[c.edge], bn = edge_b_[c.edge];
+      // P19: the point's velocity relative to the edge's point of contact, over the step.
+      const double ddx = (pv_[2 * c.point] - (c.wi * nv_[2 * a] + c.wj * nv_[2 * bn])) * s.dt;
+      const double ddy = (pv_[2 * c.point + 1] - (c.wi * nv_[2 * a + 1] + c.wj * nv_[2 * bn + 1])) * s.dt;
+      // P20: into the edge's frame, normal n and tangent t = (-n_y, n_x).
+      const double ddn = ddx * c.nx + ddy * c.ny, dds = -ddx * c.ny + ddy * c.nx;
+      SpringParams sp = base;
+      if (!(law_.area > 0)) sp.area = point_area_[c.point];
+      double w = 0;
+      spring_update(c.spring, sp, ddn, dds, &w);  // P21, P22
+      acc[0] += w;
+      c.fx = c.spring.fn * c.nx - c.spring.fs * c.ny;
+      c.fy = c.spring.fn * c.ny + c.spring.fs * c.nx;
+    }
+  });
+  slip_ += slip[0];
+  std::fill(wall_f_.begin(), wall_f_.end(), 0.0);
+  for (const PointEdgeContact& c : contacts_) {
+    const Source& ps = sources_[point_src_[c.point]];
+    const int i = point_idx_[c.point];
+    (*ps.f)[2 * i] += c.fx;
+    (*ps.f)[2 * i + 1] += c.fy;
+    // P23, P24: the edge's nodes take the reaction by the weights; node j takes what node i
+    // leaves, so the three forces cancel to round-off.
+    const double fax = -c.wi * c.fx, fay = -c.wi * c.fy;
+    const double fbx = -c.fx - fax, fby = -c.fy - fay;
+    const Source& as = sources_[node_src_[edge_a_[c.edge]]];
+    const Source& bs = sources_[node_src_[edge_b_[c.edge]]];
+    const int ia = node_idx_[edge_a_[c.edge]], ib = node_idx_[edge_b_[c.edge]];
+    (*as.f)[2 * ia] += fax, (*as.f)[2 * ia + 1] += fay;
+    (*bs.f)[2 * ib] += fbx, (*bs.f)[2 * ib + 1] += fby;
+  }
+}
+
+DtEstimate PointEdgeContacts::stable_dt() const {
+  // The spring limit 2 sqrt(m / K) over every candidate pair (so a contact that forms between two
+  // estimates is covered), with m the pair's reduced mass: the point against the lighter edge
+  // node (a wall is infinitely heavy), and K the stiffer of K_n and K_s.
+  DtEstimate best;
+  const double K = std::max(law_.kn, law_.ks);
+  const auto& start = cand_.start();
+  const auto& index = cand_.index();
+  for (int p = 0; p + 1 < static_cast<int>(start.size()); ++p)
+    for (int k = start[p]; k < start[p + 1]; ++k) {
+      const int e = index[k];
+      const double mp = (*sources_[point_src_[p]].m)[point_idx_[p]];
+      const double ma = (*sources_[node_src_[edge_a_[e]]].m)[node_idx_[edge_a_[e]]];
+      const double mb = (*sources_[node_src_[edge_b_[e]]].m)[node_idx_[edge_b_[e]]];
+      const double m = 1.0 / (1.0 / mp + 1.0 / std::min(ma, mb));
+      const double dt = 2.0 * std::sqrt(m / K);
+      if (!(dt >= best.dt)) best = {dt, name() + " spring " + point_name(p) + " - " + edge_name(e)};
+    }
+  return best;
+}
+
+std::string PointEdgeContacts::point_name(int p) const {
+  const Source& s = sources_[point_src_[p]];
+  return s.particles ? s.particles->particle_name(point_idx_[p]) : s.blocks->node_name(point_idx_[p]);
+}
+
+std::string PointEdgeContacts::edge_name(int e) const {
+  if (edge_wall_[e] >= 0) return "wall '" + walls_[edge_wall_[e]].name + "'";
+  const BlockSolver& b = *sources_[node_src_[edge_a_[e]]].blocks;
+  const int i = node_idx_[edge_a_[e]], j = node_idx_[edge_b_[e]];
+  const int first = b.blocks()[b.block_of_node(i)].node_begin;
+  return b.node_name(i) + " - " + std::to_string(j - first) + " (boundary edge " + std::to_string(edge_local_[e]) + ")";
+}
+
+double PointEdgeContacts::stored_energy() const {
+  double u = 0;
+  for (const PointEdgeContact& c : contacts_) {
+    u += 0.5 * c.spring.fn * c.spring.fn / law_.kn;
+    if (law_.ks > 0) u += 0.5 * c.spring.fs * c.spring.fs / law_.ks;
+  }
+  return u;
+}
+
+std::array<double, 2> PointEdgeContacts::wall_force(const std::string& wall) const {
+  std::array<double, 2> f{0, 0};
+  for (int e = 0; e < num_edges(); ++e)
+    if (edge_wall_[e] >= 0 && walls_[edge_wall_[e]].name == wall)
+      for (int n : {edge_a_[e], edge_b_[e]})
+        f[0] += wall_f_[2 * node_idx_[n]], f[1] += wall_f_[2 * node_idx_[n] + 1];
+  return f;
+}
+
+}  // namespace cdem::coupling
