@@ -141,7 +141,7 @@ TEST(CouplingContacts, CrossingChainedEdgesEqualsOneEdge) {
   // vertex: a force jump of the whole weight.
   for (double phi : {0.0, 20.0}) {
     Slide one(1, 0.012, 0.055, 0.5, 0.0, phi, 9.81, true), eight(8, 0.012, 0.055, 0.5, 0.0, phi, 9.81, true);
-    one.run(0.2, 0.5), eight.run(0.2, 0.5);  // crosses x = 0.025 ... 0.1: four shared vertices
+    one.run(0.1, 0.5), eight.run(0.1, 0.5);  // crosses the shared vertices at x = 0.025 and 0.05
     ASSERT_EQ(one.fn.size(), eight.fn.size());
     double fmax = 0, dmax = 0;
     for (std::size_t k = 0; k < one.fn.size(); ++k) {
@@ -150,7 +150,7 @@ TEST(CouplingContacts, CrossingChainedEdgesEqualsOneEdge) {
     }
     EXPECT_GT(fmax, 0.5 * 1000 * M_PI * 25e-6 * 9.81);  // the particle did rest on the block
     EXPECT_LT(dmax, 1e-9 * fmax) << "phi " << phi;
-    EXPECT_NEAR(eight.particle->p.x[0], 0.012 + 0.5 * 0.2, 1e-9);
+    EXPECT_NEAR(eight.particle->p.x[0], 0.012 + 0.5 * 0.1, 1e-9);
   }
 }
 

@@ -16,6 +16,7 @@ namespace {
 // shared vertex of two chained edges then belongs to exactly one of them whatever the round-off.
 constexpr double kEndTol = 1e-9;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+const double kHandOverCos = std::cos(30.0 * std::acos(-1.0) / 180);
 }  // namespace
 
 PointEdgeContacts::PointEdgeContacts(std::string name, const ContactLaw& law, double skin)
@@ -249,6 +250,10 @@ void PointEdgeContacts::find_contacts(const StepInfo& s) {
     for (std::size_t q = q0; q < contacts_.size() && contacts_[q].point == c.point; ++q) {
       const int e = contacts_[q].edge;
       if (used[q] || (e != edge_prev_[c.edge] && e != edge_next_[c.edge])) continue;
+      // Only across a vertex the point passes smoothly: normals within 30 degrees (a flat or
+      // gently turning chain, or the end of a roll around a corner on the vertex normal). A block
+      // vertex that switches from one face of a corner to the other starts afresh.
+      if (contacts_[q].nx * c.nx + contacts_[q].ny * c.ny < kHandOverCos) continue;
       c.spring = contacts_[q].spring;
       used[q] = 1;
       break;
@@ -270,6 +275,14 @@ void PointEdgeContacts::contact_forces(const StepInfo& s) {
       const double ddx = (pv_[2 * c.point] - (c.wi * nv_[2 * a] + c.wj * nv_[2 * bn])) * s.dt;
       const double ddy = (pv_[2 * c.point + 1] - (c.wi * nv_[2 * a + 1] + c.wj * nv_[2 * bn + 1])) * s.dt;
       // P20: into the edge's frame, normal n and tangent t = (-n_y, n_x).
+      //
+      // Measured alternative: the normal increment as the change of the gap d between steps (so the
+      // normal spring is K_n times the overlap since touching). It let a block sliding on a chained
+      // incline invert within 800 steps, and conserved the energy of a cluster impact no better
+      // (3.2% against 2.1% at 0.8 x the step); P19's velocities are kept. Their cost: the first
+      // increment counts the whole last step's approach, part of it made before touching, so a
+      // contact can let go still loaded by up to K_n v dt (its energy is lost, at most 1/2 K_n
+      // (v dt)^2 per contact; the ledger counts it as contact work).
       const double ddn = ddx * c.nx + ddy * c.ny, dds = -ddx * c.ny + ddy * c.nx;
       SpringParams sp = base;
       if (!(law_.area > 0)) sp.area = point_area_[c.point];
@@ -300,23 +313,74 @@ void PointEdgeContacts::contact_forces(const StepInfo& s) {
 }
 
 DtEstimate PointEdgeContacts::stable_dt() const {
-  // The spring limit 2 sqrt(m / K) over every candidate pair (so a contact that forms between two
-  // estimates is covered), with m the pair's reduced mass: the point against the lighter edge
-  // node (a wall is infinitely heavy), and K the stiffer of K_n and K_s.
+  // The springs' limit 2 / omega, with omega^2 = k (1 / m + 1 / m_partner) for every point and
+  // edge node that springs act on: k the sum of the springs on it (K for each spring at a point,
+  // w K for each at an edge node; a node can be both, as a block vertex in block-block contact is),
+  // m its own mass and m_partner the lightest at the other end of its springs (a wall is
+  // infinitely heavy). A point with candidates but no live spring counts one spring against its
+  // lightest candidate edge node, so a contact that forms between two estimates is covered. For a
+  // single pair this is 2 sqrt(m / K) with the pair's reduced mass. K is the stiffer of K_n and
+  // K_s (they act in orthogonal directions).
+  //
+  // The springs act on points that the elements already hold, and the frequencies add
+  // (lambda_max(A + B) <= lambda_max(A) + lambda_max(B) in the mass metric): a spring as stiff as
+  // the element next to it, K_n = M_soft, alone would leave the step 1 / sqrt(2) of either limit,
+  // and a run at 0.8 x the smaller goes unstable (measured: a particle cluster on a block). So the
+  // estimate returned is 2 / sqrt(omega_springs^2 + omega_elements^2), with the elements' limit
+  // of the solvers the springs touch.
   DtEstimate best;
   const double K = std::max(law_.kn, law_.ks);
   const auto& start = cand_.start();
   const auto& index = cand_.index();
-  for (int p = 0; p + 1 < static_cast<int>(start.size()); ++p)
-    for (int k = start[p]; k < start[p + 1]; ++k) {
-      const int e = index[k];
-      const double mp = (*sources_[point_src_[p]].m)[point_idx_[p]];
-      const double ma = (*sources_[node_src_[edge_a_[e]]].m)[node_idx_[edge_a_[e]]];
-      const double mb = (*sources_[node_src_[edge_b_[e]]].m)[node_idx_[edge_b_[e]]];
-      const double m = 1.0 / (1.0 / mp + 1.0 / std::min(ma, mb));
-      const double dt = 2.0 * std::sqrt(m / K);
-      if (!(dt >= best.dt)) best = {dt, name() + " spring " + point_name(p) + " - " + edge_name(e)};
+  // Per source array entry: summed stiffness and the largest partner inverse mass.
+  std::vector<std::vector<double>> k(sources_.size()), inv_partner(sources_.size());
+  std::vector<std::vector<int>> who(sources_.size());  // a point (>= 0) or an edge node (-2 - n) there
+  for (std::size_t q = 0; q < sources_.size(); ++q) {
+    const std::size_t n = sources_[q].m->size();
+    k[q].assign(n, 0.0), inv_partner[q].assign(n, 0.0), who[q].assign(n, -1);
+  }
+  auto mass = [&](int src, int idx) { return (*sources_[src].m)[idx]; };
+  auto add = [&](int src, int idx, double kk, double m_partner, int tag) {
+    k[src][idx] += kk;
+    inv_partner[src][idx] = std::max(inv_partner[src][idx], 1.0 / m_partner);
+    if (who[src][idx] == -1) who[src][idx] = tag;
+  };
+  auto edge_mass = [&](int e) {
+    return std::min(mass(node_src_[edge_a_[e]], node_idx_[edge_a_[e]]), mass(node_src_[edge_b_[e]], node_idx_[edge_b_[e]]));
+  };
+  std::vector<char> live(num_points(), 0);
+  for (const PointEdgeContact& c : contacts_) {
+    live[c.point] = 1;
+    const double mp = mass(point_src_[c.point], point_idx_[c.point]);
+    add(point_src_[c.point], point_idx_[c.point], K, edge_mass(c.edge), c.point);
+    add(node_src_[edge_a_[c.edge]], node_idx_[edge_a_[c.edge]], c.wi * K, mp, -2 - edge_a_[c.edge]);
+    add(node_src_[edge_b_[c.edge]], node_idx_[edge_b_[c.edge]], c.wj * K, mp, -2 - edge_b_[c.edge]);
+  }
+  for (int p = 0; p < num_points(); ++p) {
+    if (live[p] || start[p] == start[p + 1]) continue;
+    double m_edge = kInf;
+    for (int q = start[p]; q < start[p + 1]; ++q) m_edge = std::min(m_edge, edge_mass(index[q]));
+    add(point_src_[p], point_idx_[p], K, m_edge, p);
+  }
+  double w2 = 0;
+  for (std::size_t q = 0; q < sources_.size(); ++q)
+    for (std::size_t i = 0; i < k[q].size(); ++i) {
+      if (k[q][i] == 0) continue;
+      const double w2i = k[q][i] * (1.0 / (*sources_[q].m)[i] + inv_partner[q][i]);
+      if (w2i > w2 || !(w2i == w2i)) {
+        w2 = w2i;
+        const int t = who[q][i];
+        best.limited_by = name() + " springs on " + (t >= 0 ? point_name(t) : sources_[q].blocks->node_name(static_cast<int>(i)));
+      }
     }
+  if (!(w2 > 0)) return best;
+  double w2e = 0;
+  for (const Source& src : sources_) {
+    const DtEstimate e = src.particles ? src.particles->stable_dt() : src.blocks ? src.blocks->stable_dt() : DtEstimate{};
+    if (std::isfinite(e.dt)) w2e = std::max(w2e, 4.0 / (e.dt * e.dt));
+  }
+  best.dt = 2.0 / std::sqrt(w2 + w2e);
+  if (w2e > 0) best.limited_by += ", with the elements";
   return best;
 }
 

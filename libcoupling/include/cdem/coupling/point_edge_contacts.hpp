@@ -16,7 +16,8 @@
 // - A point whose centre is inside a body (d <= 0 on some edge) keeps only the edge of that body
 //   it is least deep behind: a block vertex pressed into a block corner pushes out through one face.
 // - History (fn, fs, broken) is keyed by the (point, edge) pair; a new pair whose point touched an
-//   edge chained to the new one the step before takes over that spring: no force jump at a vertex.
+//   edge chained to the new one the step before, with a normal within 30 degrees of the new one,
+//   takes over that spring: no force jump at a vertex.
 // - C and T bond only the contacts present at the first step; a contact made later starts broken
 //   (C = T = 0): nothing glues on impact.
 // - Force split (P23, P24): the point takes F, the edge nodes -w_i F and -F - (-w_i F), so
@@ -75,6 +76,9 @@ class PointEdgeContacts final : public Solver {
 
   // --- queries ---
   const ContactLaw& law() const { return law_; }
+  // The law may be changed between runs (e.g. a test settles a block with one friction angle and
+  // then lets it slide with another); the candidates' reach is fixed at finalize.
+  ContactLaw& law() { return law_; }
   const std::vector<PointEdgeContact>& contacts() const { return contacts_; }
   int num_points() const { return static_cast<int>(point_r_.size()); }
   int num_edges() const { return static_cast<int>(edge_a_.size()); }

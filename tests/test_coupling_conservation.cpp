@@ -1,0 +1,263 @@
+// Conservation and closed-form checks of the coupling (issue 4, item 4): linear momentum to
+// round-off through particle-edge and vertex-edge impacts, energy through a frictionless elastic
+// impact, a block sliding (or sticking) on an inclined block, and thread-count independence.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "cdem/coupling/point_edge_contacts.hpp"
+#include "cdem/fem/parallel.hpp"
+#include "cdem/fem/scheduler.hpp"
+#include "test_coupling_support.hpp"
+
+using namespace cdem;
+using namespace cdem::coupling;
+using test::totals;
+
+namespace {
+
+// A 4 x 4 particle cluster (cross lattice, r = 5 mm) falling on a free elastic block, at (vx, vy); contacts with
+// friction angle phi. Both bodies are free and there is no gravity: every force on the system is
+// internal, so its momentum must not change.
+struct ClusterOnBlock {
+  BlockSolver blocks;
+  std::unique_ptr<pcmm::ParticleSolver> cluster;
+  std::unique_ptr<PointEdgeContacts> contacts;
+  Scheduler sch;
+  ClusterOnBlock(double vx, double vy, double phi) {
+    blocks.add_block("block", rectangle_mesh(0, 0, 0.2, 0.05, 8, 2, MeshPattern::alternating),
+                     test::elastic(2000, 1e8, 0.25));
+    blocks.finalize();
+    const Material soft = test::elastic(1000, 2e7, 0.3);
+    cluster = test::cluster(soft, 0.07, 0.0552, 4, 4, 0.005, vx, vy);
+    contacts = std::make_unique<PointEdgeContacts>("cluster-block", default_contact_law(soft, 0, 0, phi), 0.0025);
+    contacts->add_particles(*cluster);
+    contacts->add_block_edges(blocks, 0);
+    contacts->finalize();
+    sch.add(&blocks), sch.add(cluster.get()), sch.add(contacts.get());
+  }
+};
+
+// A small square block (5 cm, one cell), tilted by 10 degrees, falling corner first on a free
+// block (20 x 5 cm): block-block contact both ways (each block's vertices against the other's
+// edges).
+struct BlockOnBlock {
+  BlockSolver blocks;
+  std::unique_ptr<PointEdgeContacts> contacts;
+  Scheduler sch;
+  BlockOnBlock(double vx, double vy, double phi) {
+    const Material rock = test::elastic(2400, 1e8, 0.25);  // soft: the impact lasts several steps
+    blocks.add_block("base", rectangle_mesh(0, 0, 0.2, 0.05, 4, 1, MeshPattern::regular), rock);
+    TriMesh top = test::rotated(rectangle_mesh(0, 0, 0.05, 0.05, 1, 1, MeshPattern::regular), 10);
+    for (int n = 0; n < top.num_nodes(); ++n) top.xy[2 * n] += 0.08, top.xy[2 * n + 1] += 0.0502;
+    blocks.add_block("top", top, rock);
+    blocks.finalize();
+    for (int n = blocks.blocks()[1].node_begin; n < blocks.blocks()[1].node_end; ++n)
+      blocks.v[2 * n] = vx, blocks.v[2 * n + 1] = vy;
+    contacts = std::make_unique<PointEdgeContacts>("blocks", default_contact_law(rock, 0, 0, phi), 0.002);
+    for (int b = 0; b < 2; ++b) contacts->add_block_vertices(blocks, b), contacts->add_block_edges(blocks, b);
+    contacts->finalize();
+    sch.add(&blocks), sch.add(contacts.get());
+  }
+};
+
+// Runs `steps` steps and returns the largest momentum change relative to the initial sum m |v|,
+// and prints the angular momentum drift (relative to sum m |x| |v|, about the origin).
+template <class Setup>
+double momentum_drift(Setup& s, const BlockSolver* b, const pcmm::ParticleSolver* p, long steps, long* contacts_seen,
+                      const char* label) {
+  const test::Totals t0 = totals(b, p);
+  double worst = 0, L_worst = 0, Lscale = 0;
+  for (std::size_t i = 0; b && i < b->mass.size(); ++i) Lscale += b->mass[i] * std::hypot(b->x[2 * i], b->x[2 * i + 1]) * std::hypot(b->v[2 * i], b->v[2 * i + 1]);
+  for (int i = 0; p && i < p->size(); ++i) Lscale += p->p.mass[i] * std::hypot(p->p.x[2 * i], p->p.x[2 * i + 1]) * std::hypot(p->p.v[2 * i], p->p.v[2 * i + 1]);
+  *contacts_seen = 0;
+  s.sch.add_observer([&](const StepInfo&, const RunResult&) {
+    const test::Totals t = totals(b, p);
+    worst = std::max(worst, std::hypot(t.px - t0.px, t.py - t0.py) / t0.m_abs_v);
+    L_worst = std::max(L_worst, std::abs(t.L - t0.L) / Lscale);
+    *contacts_seen += static_cast<long>(s.contacts->contacts().size());
+  });
+  RunControl rc;
+  rc.t_end = 1e9;
+  rc.max_steps = steps;
+  rc.energy_guard = 0;  // the ledger's particle strain energy swings by several percent (see below)
+  s.sch.run(rc);
+  std::printf("  %s: momentum drift %.3g (relative to sum m|v|), angular momentum drift %.3g (relative to sum m|x||v|)\n",
+              label, worst, L_worst);
+  return worst;
+}
+
+}  // namespace
+
+TEST(CouplingConservation, ParticleEdgeImpactConservesMomentum) {
+  // Linear momentum is conserved to round-off (<= 1e-12 of sum m|v|) over 1500 steps of an
+  // oblique impact, frictionless and with friction: the contact forces come in exact pairs (P23,
+  // P24), and nothing else acts.
+  for (double phi : {0.0, 30.0}) {
+    ClusterOnBlock s(0.6, -1.0, phi);
+    long seen = 0;
+    const double drift = momentum_drift(s, &s.blocks, s.cluster.get(), 1500, &seen, phi > 0 ? "particle-edge, phi 30" : "particle-edge, phi 0");
+    EXPECT_LE(drift, 1e-12) << "phi " << phi;
+    EXPECT_GT(seen, 20) << "the cluster did hit the block";
+  }
+}
+
+TEST(CouplingConservation, VertexEdgeImpactConservesMomentum) {
+  for (double phi : {0.0, 30.0}) {
+    BlockOnBlock s(0.5, -1.0, phi);
+    long seen = 0;
+    const double drift = momentum_drift(s, &s.blocks, nullptr, 1500, &seen, phi > 0 ? "vertex-edge, phi 30" : "vertex-edge, phi 0");
+    EXPECT_LE(drift, 1e-12) << "phi " << phi;
+    EXPECT_GT(seen, 5) << "the blocks did touch";  // a corner impact: a few steps, then it rolls off
+  }
+}
+
+TEST(CouplingConservation, FrictionlessElasticImpactConservesEnergy) {
+  // The cluster falls at 1 m/s on the free block and bounces off. The energy that central
+  // differences conserve for springs and elements is, at step n, the strain energy of the
+  // stresses sigma(n) (blocks, and the particles' elements, test_coupling_support.hpp), what the
+  // contact springs hold, and the kinetic energy 1/2 m v(n - 1/2) . v(n + 1/2): the half-step
+  // kinetic energy alone swings by tens of percent in the fastest modes. It stays within 2% of the
+  // initial kinetic energy (issue 4), through the contact and after.
+  ClusterOnBlock s(0.0, -1.0, 0.0);
+  const double e0 = s.blocks.kinetic_energy() + s.cluster->kinetic_energy();
+  auto velocities = [&] {
+    std::vector<double> v = s.blocks.v;
+    v.insert(v.end(), s.cluster->p.v.begin(), s.cluster->p.v.end());
+    return v;
+  };
+  std::vector<double> m = s.blocks.mass;
+  m.insert(m.end(), s.cluster->p.mass.begin(), s.cluster->p.mass.end());
+  std::vector<double> v_prev = velocities();
+  double worst = 0;
+  long touching = 0;
+  s.sch.add_observer([&](const StepInfo&, const RunResult&) {
+    const std::vector<double> v = velocities();
+    double ke = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) ke += 0.5 * m[i] * (v_prev[2 * i] * v[2 * i] + v_prev[2 * i + 1] * v[2 * i + 1]);
+    v_prev = v;
+    const double e = ke + s.blocks.strain_energy() + test::element_strain_energy(*s.cluster) + s.contacts->stored_energy();
+    worst = std::max(worst, std::abs(e - e0) / e0);
+    touching += !s.contacts->contacts().empty();
+  });
+  RunControl rc;
+  rc.t_end = 1e9;
+  rc.max_steps = 3000;
+  // At 0.5 x the stable step: the error is that of the contact's onset and release within a step
+  // (measured 2.1% at 0.8, 0.5% at 0.5, 1.8% at 0.4: it depends on where in a step each particle
+  // touches, not smoothly on dt).
+  rc.safety = 0.5;
+  rc.energy_guard = 0;  // the ledger's particle estimate swings by several percent; this test measures its own
+  s.sch.run(rc);
+  EXPECT_GT(touching, 20);
+  EXPECT_LT(worst, 0.02);
+  // It did bounce: the cluster moves up at the end (momentum went into the block as well).
+  EXPECT_GT(s.cluster->momentum()[1], 0.0);
+  std::printf("  energy: largest |E - E0| / E0 = %.3g over the impact (%ld steps in contact)\n", worst, touching);
+}
+
+namespace {
+
+// A 10 cm square block resting on a fixed 60 x 10 cm block, both tilted by theta. First it is
+// settled with local damping and a friction angle that holds it; then, undamped, it is released
+// with friction angle phi. Returns the block's acceleration down the slope, fitted by least squares
+// to s(t) = s0 + v0 t + a t^2 / 2 over the release.
+double slide_acceleration(double theta, double phi, double t_release, double* travel) {
+  const Material rock = test::elastic(2400, 3e9, 0.25);
+  BlockSolver b;
+  b.add_block("incline", test::rotated(rectangle_mesh(0, 0, 0.6, 0.1, 6, 1, MeshPattern::regular), theta), rock);
+  b.add_block("block", test::rotated(rectangle_mesh(0.05, 0.1, 0.1, 0.1, 1, 1, MeshPattern::regular), theta), rock);
+  b.finalize();
+  for (int n = b.blocks()[0].node_begin; n < b.blocks()[0].node_end; ++n) b.fix(n, 0), b.fix(n, 1);
+  b.set_gravity(0, -9.81);
+  PointEdgeContacts c("blocks", default_contact_law(rock, 0, 0, 60), 0.002);
+  for (int k = 0; k < 2; ++k) c.add_block_vertices(b, k), c.add_block_edges(b, k);
+  c.finalize();
+  Scheduler sch;
+  sch.add(&b), sch.add(&c);
+  const Block& blk = b.blocks()[1];
+  auto centre = [&] {
+    double x = 0, y = 0;
+    for (int n = blk.node_begin; n < blk.node_end; ++n) x += b.x[2 * n], y += b.x[2 * n + 1];
+    const int k = blk.node_end - blk.node_begin;
+    return std::array<double, 2>{x / k, y / k};
+  };
+  b.set_local_damping(0.8);
+  RunControl settle;
+  settle.t_end = 0.05;
+  sch.run(settle);
+  for (double& v : b.v) v = 0;
+  b.set_local_damping(0);
+  c.law().phi_deg = phi;
+  const double th = theta * M_PI / 180, dx = -std::cos(th), dy = -std::sin(th);  // down the slope
+  const auto c0 = centre();
+  std::vector<double> t, s;
+  sch.add_observer([&](const StepInfo& st, const RunResult&) {
+    const auto p = centre();
+    t.push_back(st.t), s.push_back((p[0] - c0[0]) * dx + (p[1] - c0[1]) * dy);
+  });
+  RunControl run;
+  run.t_end = t_release;
+  sch.run(run);
+  *travel = s.back();
+  // Least squares for s = c0 + c1 t + c2 t^2 (normal equations, 3 x 3).
+  double A[3][3] = {}, r[3] = {};
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double f[3] = {1, t[k], t[k] * t[k]};
+    for (int i = 0; i < 3; ++i) {
+      r[i] += f[i] * s[k];
+      for (int j = 0; j < 3; ++j) A[i][j] += f[i] * f[j];
+    }
+  }
+  for (int i = 0; i < 3; ++i)
+    for (int k = i + 1; k < 3; ++k) {
+      const double q = A[k][i] / A[i][i];
+      for (int j = 0; j < 3; ++j) A[k][j] -= q * A[i][j];
+      r[k] -= q * r[i];
+    }
+  const double c2 = r[2] / A[2][2];
+  return 2 * c2;
+}
+
+}  // namespace
+
+TEST(CouplingConservation, BlockSlidesOnInclineAtCoulombAcceleration) {
+  // a = g (sin theta - tan phi cos theta): the closed form of a rigid block on a Coulomb incline;
+  // within 2% (the block is elastic and rocks a little on its two corner contacts).
+  const double theta = 20, phi = 10;
+  double travel = 0;
+  const double a = slide_acceleration(theta, phi, 0.15, &travel);
+  const double th = theta * M_PI / 180, ref = 9.81 * (std::sin(th) - std::tan(phi * M_PI / 180) * std::cos(th));
+  std::printf("  incline: a = %.5g m/s^2, closed form %.5g, travel %.4g m\n", a, ref, travel);
+  EXPECT_NEAR(a / ref, 1.0, 0.02);
+  EXPECT_GT(travel, 0.01);  // it did slide, across chained edges of the incline (6 cm cells)
+}
+
+TEST(CouplingConservation, BlockSticksWhenFrictionHolds) {
+  // tan phi > tan theta: the block stays, moving only by the springs' elastic give (about
+  // m g sin(theta) / K_s = 1e-7 m), against the 2 cm it would slide frictionless in 0.1 s.
+  double travel = 0;
+  slide_acceleration(20, 25, 0.1, &travel);
+  std::printf("  incline, phi 25: travel %.3g m\n", travel);
+  EXPECT_LT(std::abs(travel), 1e-5);
+}
+
+TEST(CouplingConservation, SameResultOnOneAndTwoThreads) {
+  // DESIGN.md "Threads": the contact set computes in a fixed order, so the run is bit-identical.
+  std::vector<double> x1, x2;
+  for (int threads : {1, 2}) {
+    set_threads(threads);
+    ClusterOnBlock s(0.6, -1.0, 30.0);
+    RunControl rc;
+    rc.t_end = 1e9;
+    rc.max_steps = 600;
+    rc.energy_guard = 0;  // as above
+    s.sch.run(rc);
+    std::vector<double>& x = threads == 1 ? x1 : x2;
+    x = s.blocks.x;
+    x.insert(x.end(), s.cluster->p.x.begin(), s.cluster->p.x.end());
+  }
+  set_threads(0);
+  EXPECT_EQ(x1, x2);
+}
