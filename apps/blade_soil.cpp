@@ -3,8 +3,8 @@
 // 1. The soil (151 x 51 particles, R 0.01 m) is brought to its geostatic state: gravity with local
 //    damping until the unbalanced force falls below the scene's ratio (blade absent).
 // 2. The blade (an elastic triangle block, meshes/blade.vtu) is driven on its back face at 0.1 m/s
-//    toward the soil; the soil-blade contact is the point-edge spring of METHOD.md 8
-//    (libcoupling blade_contact.hpp). Monitors: P1-P3 (top surface, vertical displacement from the geostatic
+//    toward the soil; the soil-blade contact is libcoupling's point-edge contact set (METHOD.md 8,
+//    point_edge_contacts.hpp). Monitors: P1-P3 (top surface, vertical displacement from the geostatic
 //    state), P4 (bulk stress), the soil's push on the blade, and the soil's kinetic and strain
 //    energy.
 //
@@ -34,7 +34,8 @@
 #include <map>
 #include <unistd.h>
 
-#include "cdem/coupling/blade_contact.hpp"
+#include "cdem/coupling/contact_law.hpp"
+#include "cdem/coupling/point_edge_contacts.hpp"
 #include "case.hpp"
 #include "cdem/fem/block_builder.hpp"
 #include "cdem/fem/block_output.hpp"
@@ -59,6 +60,7 @@ struct Cutting {
   double density_scale = 1;  // soil density x S, gravity on the soil / S
   double geo_damping = 0.8, geo_ratio = 1e-4, geo_t_max = 2, geo_quick_t_max = 0.05;  // the geostatic stage
   coupling::ContactLaw law;
+  double contact_skin = 0.005;
 };
 
 Cutting read_cutting(Params p, const Scene& s) {
@@ -77,16 +79,18 @@ Cutting read_cutting(Params p, const Scene& s) {
   c.geo_t_max = g.number("t_max", 2.0, Range::positive());
   c.geo_quick_t_max = g.number("quick_t_max", 0.05, Range::positive());
   g.finish();
-  // Contact springs from the softer material (the soil) per unit thickness: K_n = E, K_s = G,
-  // about the stiffness of the soil's own particle contacts (METHOD.md 8, Open). The interface
-  // defaults to frictional without cohesion, phi of the soil.
+  // Contact springs from the softer material, the soil (contact_law.hpp: K_n = K + 4G/3, K_s = G
+  // per unit thickness). The interface defaults to frictional without cohesion, phi of the soil.
   const Material& soil = s.materials.at(s.models.at(c.soil_model).material);
   Params k = p.object("contact");
-  c.law.kn = k.number("kn", soil.E(), Range::positive());
-  c.law.ks = k.number("ks", soil.G, Range::non_negative());
+  const coupling::ContactLaw def = coupling::default_contact_law(soil);
+  c.law = def;
+  c.law.kn = k.number("kn", def.kn, Range::positive());
+  c.law.ks = k.number("ks", def.ks, Range::non_negative());
   c.law.cohesion = k.number("C", 0.0, Range::non_negative());
   c.law.tension = k.number("T", 0.0, Range::non_negative());
   c.law.phi_deg = k.number("phi", soil.phi_deg, Range::half_open(0, 90));
+  c.contact_skin = k.number("skin", 0.005, Range::positive());
   k.finish();
   p.finish();
   return c;
@@ -145,6 +149,39 @@ std::vector<int> back_face_nodes(const BlockSolver& b) {
     if (on[n]) nodes.push_back(n);
   return nodes;
 }
+
+// The contact set as the scheduler sees it beside a rigid or subcycled blade. PointEdgeContacts
+// adds to its springs' frequency the element frequency of every solver they touch, the steel's
+// included (point_edge_contacts.hpp); but a rigid blade has no element frequency, and a
+// subcycled one meets its own in its sub-steps. So here the step is the springs' on the soil side
+// with the soil's elements, 2 / sqrt(omega_s^2 + omega_soil^2), where omega_s^2 = K (1 / m_p +
+// 1 / m_node) for the lightest particle and blade node (1 / m_node = 0 for a driven blade).
+class ContactsBesidePacedBlade final : public Solver {
+ public:
+  ContactsBesidePacedBlade(coupling::PointEdgeContacts& c, const pcmm::ParticleSolver& soil, const BlockSolver& blade,
+                           bool rigid)
+      : c_(c), soil_(soil) {
+    double mp = 1e300, inv_mn = 0;
+    for (double m : soil.p.mass) mp = std::min(mp, m);
+    if (!rigid)
+      for (double m : blade.mass) inv_mn = std::max(inv_mn, 1 / m);
+    w2_ = std::max(c.law().kn, c.law().ks) * (1 / mp + inv_mn);
+  }
+  std::string name() const override { return c_.name(); }
+  DtEstimate stable_dt() const override {
+    const double dt = soil_.stable_dt().dt;
+    return {2 / std::sqrt(w2_ + 4 / (dt * dt)), c_.name() + " springs on the soil side, with the soil's elements"};
+  }
+  void update_topology(const StepInfo& s) override { c_.update_topology(s); }
+  void clear_forces() override { c_.clear_forces(); }
+  void contact_forces(const StepInfo& s) override { c_.contact_forces(s); }
+  void integrate(const StepInfo& s) override { c_.integrate(s); }
+
+ private:
+  coupling::PointEdgeContacts& c_;
+  const pcmm::ParticleSolver& soil_;
+  double w2_;
+};
 
 double soil_mass(const pcmm::ParticleSolver& p) {
   double m = 0;
@@ -221,25 +258,39 @@ int main(int argc, char** argv) {
       const int k = blade.add_velocity_function(f);
       for (int n : driven) blade.prescribe_velocity(n, c, k);
     }
-    coupling::SoilBladeContact contact(*soil, blade, cut.law, cut.mode == "rigid");
+    coupling::PointEdgeContacts contact("soil-blade", cut.law, cut.contact_skin);
+    contact.add_particles(*soil);
+    contact.add_block_edges(blade, 0);
+    contact.finalize();
+    // The soil's push on the blade: minus the contact forces on the particles (P24).
+    auto blade_force = [&contact] {
+      std::array<double, 2> f{0, 0};
+      for (const auto& c : contact.contacts()) f[0] -= c.fx, f[1] -= c.fy;
+      return f;
+    };
 
     // 5. The scheduler: soil, blade (as chosen), contact.
-    std::unique_ptr<Solver> pacing;
+    std::unique_ptr<Solver> pacing, paced_contact;
     Solver* blade_solver = &blade;
+    Solver* contact_solver = &contact;
     if (cut.mode == "rigid") {
       pacing = std::make_unique<RigidBlocks>(blade);
     } else if (cut.mode == "subcycled") {
       if (cut.substeps == 0) {
-        const double outer = std::min(soil->stable_dt().dt, contact.stable_dt().dt);
+        const double outer = ContactsBesidePacedBlade(contact, *soil, blade, false).stable_dt().dt;
         cut.substeps = std::max(1, static_cast<int>(std::ceil(outer / blade.stable_dt().dt)));
       }
       pacing = std::make_unique<SubcycledBlocks>(blade, cut.substeps);
     }
-    if (pacing) blade_solver = pacing.get();
+    if (pacing) {
+      blade_solver = pacing.get();
+      paced_contact = std::make_unique<ContactsBesidePacedBlade>(contact, *soil, blade, cut.mode == "rigid");
+      contact_solver = paced_contact.get();
+    }
     Scheduler sched;
     sched.add(soil.get());
     sched.add(blade_solver);
-    sched.add(&contact);
+    sched.add(contact_solver);
 
     nlohmann::json resolved = scene.resolved;
     resolved["cutting"] = resolved_cutting;
@@ -277,10 +328,12 @@ int main(int argc, char** argv) {
         if (probe_name[k] == "P1" && uy > p1_peak) p1_peak = uy, p1_peak_t = t;
         if (probe_name[k] == "P4" && p < p4_min) p4_min = p, p4_min_t = t;
       }
-      csv << "," << contact.blade_force()[0] << "," << contact.blade_force()[1] << "," << contact.active() << ","
+      const auto fb = blade_force();
+      const int active = static_cast<int>(contact.contacts().size());
+      csv << "," << fb[0] << "," << fb[1] << "," << active << ","
           << soil_e.kinetic << "," << soil_e.strain << "," << l.kinetic << "," << l.strain << "," << l.plastic << ","
           << l.damping << "," << l.contact << "," << l.external_work << "," << l.balance_error << "\n";
-      max_contacts = std::max(max_contacts, contact.active());
+      max_contacts = std::max(max_contacts, active);
       if (soil_e.strain > 0 && t > 0) {
         const double r = soil_e.kinetic / soil_e.strain;
         ratio_max = std::max(ratio_max, r), ratio_sum += r, ++ratio_n;
@@ -347,7 +400,7 @@ int main(int argc, char** argv) {
                     {"kinetic_strain_ratio_mean", ratio_n ? ratio_sum / ratio_n : 0.0},
                     {"P1_peak_uy_m", p1_peak}, {"P1_peak_t_s", p1_peak_t},
                     {"P4_min_p_mpa", p4_min / 1e6}, {"P4_min_t_s", p4_min_t},
-                    {"blade_fx_end", contact.blade_force()[0]}, {"blade_fy_end", contact.blade_force()[1]},
+                    {"blade_fx_end", blade_force()[0]}, {"blade_fy_end", blade_force()[1]},
                     {"blade_x_end", blade.x[0] - blade.x0[0]}}}};
     std::ofstream(opt.out + "/summary.json") << sum.dump(2) << "\n";
     std::cout << "done: " << r.steps << " steps to t = " << r.t << " s in " << wall << " s (dt " << r.dt
