@@ -59,7 +59,7 @@ def snapshots(out, png):
         k = min(range(len(fr)), key=lambda i: abs(fr[i][0] - w))
         if k not in picks:
             picks.append(k)
-    fig, axes = plt.subplots(len(picks), 1, figsize=(9, 2.6 * len(picks)), squeeze=False)
+    fig, axes = plt.subplots(len(picks), 1, figsize=(6.5, 2.6 * len(picks)), squeeze=False)
     for ax, k in zip(axes[:, 0], picks):
         t, pf, bf = fr[k]
         p, b = read_vtu(pf), read_vtu(bf)
@@ -74,6 +74,18 @@ def snapshots(out, png):
         ax.set_ylim(-0.05, 1.8)
         ax.set_title(f"t = {t:.2f} s: particles coloured by plastic shear strain; blade in grey", fontsize=9)
         fig.colorbar(sc, ax=ax, fraction=0.02)
+    fig.tight_layout()
+    fig.savefig(png, dpi=130)
+    plt.close(fig)
+
+
+def save(fig, ax, ylabel, title, png):
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    if title:
+        ax.set_title(title, fontsize=9)
     fig.tight_layout()
     fig.savefig(png, dpi=130)
     plt.close(fig)
@@ -94,39 +106,20 @@ def main():
         for k, ls in (("P1", "-"), ("P2", "--"), ("P3", ":")):
             ax.plot(m["t"], m[k + ".uy"], ls, label=f"{k} {lab}" if len(runs) > 1 else k)
     ax.plot([3.9, 20, 30], [0, 0.62, -0.27], "ko", label="paper P1: rise 3.9 s, peak 0.62 m at 20 s, -0.27 m")
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("vertical displacement (m)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    ax.set_title("Case D: top surface P1 (x=1.0), P2 (1.5), P3 (2.0) (paper fig. 19)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(prefix + "_displacement.png", dpi=130)
-    plt.close(fig)
+    save(fig, ax, "vertical displacement (m)", "Case D: top surface P1 (x=1.0), P2 (1.5), P3 (2.0) (paper fig. 19)",
+         prefix + "_displacement.png")
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for m, lab in zip(runs, labels):
         ax.plot(m["t"], m["P4.p"] / 1e6, label=lab)
     ax.plot([27.5], [-0.11], "ko", label="paper: -0.11 MPa at 27.5 s")
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("bulk stress at P4 (MPa)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    ax.set_title("Case D: bulk stress at P4 (x=2.9, y=0.1) (paper fig. 20)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(prefix + "_p4.png", dpi=130)
-    plt.close(fig)
+    save(fig, ax, "bulk stress at P4 (MPa)", "Case D: bulk stress at P4 (x=2.9, y=0.1) (paper fig. 20)", prefix + "_p4.png")
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for m, lab in zip(runs, labels):
         ax.plot(m["t"], m["blade.fx"] / 1e3, label=f"fx {lab}")
         ax.plot(m["t"], m["blade.fy"] / 1e3, "--", label=f"fy {lab}")
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("soil force on the blade (kN per m)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(prefix + "_force.png", dpi=130)
-    plt.close(fig)
+    save(fig, ax, "soil force on the blade (kN per m)", "", prefix + "_force.png")
 
     if os.path.exists(os.path.join(a.outs[0], "blade_soil.pvd")):
         snapshots(a.outs[0], prefix + "_snapshots.png")
