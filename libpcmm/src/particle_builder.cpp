@@ -96,10 +96,7 @@ std::unique_ptr<ParticleSolver> build_particles(const Scene& s, const ParticleMo
   apply_boundaries(
       s, ps->dofs, [&](const BoundarySpec& bc) { return bc.where.block == m.body; },
       [&](const Selection& w) { return select_particles(*ps, w); }, "particle", [&](int i) { return ps->particle_name(i); },
-      [&](int i, const std::vector<int>&) {
-        throw InputError(s.file + ": key 'boundaries[" + std::to_string(i) +
-                         "]': viscous boundaries on particles are not there yet");
-      });
+      [&](int, const std::vector<int>& particles) { ps->add_viscous(particles); });
   ps->set_gravity(s.gravity[0], s.gravity[1]);
   ps->set_local_damping(s.local_damping);
   ps->set_cover_rule(m.even_cover ? CoverRule::even : CoverRule::clique);

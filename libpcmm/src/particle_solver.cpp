@@ -11,6 +11,7 @@
 #include "cdem/fem/energy.hpp"
 #include "cdem/fem/errors.hpp"
 #include "cdem/fem/parallel.hpp"
+#include "cdem/pcmm/particle_dashpots.hpp"
 
 namespace cdem::pcmm {
 
@@ -91,7 +92,6 @@ ParticleSolver::ParticleSolver(std::string name, const Material& material, const
 void ParticleSolver::finalize() {
   const int n = size();
   for (auto* a : {&f_int, &f_ext, &f_con, &f_bnd, &reaction_f}) a->assign(2 * n, 0.0);
-  no_dashpot_.assign(n, -1);
   update_topology(StepInfo{});
   // Masses from the initial element system (P5), never changed afterwards.
   std::fill(p.mass.begin(), p.mass.end(), 0.0);
@@ -106,7 +106,17 @@ void ParticleSolver::finalize() {
   }
   for (int i = 0; i < n; ++i)
     if (!(p.mass[i] > 0)) p.mass[i] = mat_.rho * std::numbers::pi * p.radius[i] * p.radius[i];
+  // Viscous boundaries from the first element system's outer edge.
+  if (viscous_.empty()) viscous_.assign(n, 0);
+  dashpots_ = particle_dashpots(p, elems_, viscous_, mat_);
+  dashpot_of_.assign(n, -1);
+  for (std::size_t k = 0; k < dashpots_.size(); ++k) dashpot_of_[dashpots_[k].node] = static_cast<int>(k);
   finalized_ = true;
+}
+
+void ParticleSolver::add_viscous(const std::vector<int>& particles) {
+  viscous_.resize(size(), 0);
+  for (int i : particles) viscous_[i] = 1;
 }
 
 void ParticleSolver::update_topology(const StepInfo&) {
@@ -373,7 +383,7 @@ void ParticleSolver::boundary_forces(const StepInfo&) {
 void ParticleSolver::integrate(const StepInfo& s) {
   const PointArrays a{size(),        p.mass.data(),       p.x.data(),        p.v.data(),     f_int.data(),
                       f_ext.data(),  f_con.data(),        f_bnd.data(),      reaction_f.data(),
-                      &dofs,         nullptr,             no_dashpot_.data()};
+                      &dofs,         dashpots_.data(),    dashpot_of_.data()};
   const MotionSums sums = integrate_points(a, s.t, s.dt, alpha_);
   if (sums.bad_point >= 0) throw InstabilityError(non_finite_message(a, s, particle_name(sums.bad_point), sums.bad_point));
   works_ += sums;

@@ -47,6 +47,8 @@ class ParticleSolver final : public Solver {
   // How the superposition weights 1/N are chosen (cover.hpp); the paper's clique rule by default.
   void set_cover_rule(CoverRule c) { cover_ = c; }
   ElementRules& rules() { return rules_; }
+  // Makes these particles' part of the set's outer edge a viscous boundary (particle_dashpots.hpp).
+  void add_viscous(const std::vector<int>& particles);
   // Builds the first contacts and elements and lumps the masses from them (METHOD.md 4, P5):
   // m_p = sum over the elements holding p of rho S_e / (3 N_e); a particle in no element gets
   // rho pi R^2. Masses never change afterwards.
@@ -78,6 +80,7 @@ class ParticleSolver final : public Solver {
   std::vector<Stress> element_stress() const;
   // Each element's weight 1/N_e under the cover rule (the factor of its mass share and forces).
   std::vector<double> element_weights() const;
+  const std::vector<Dashpot>& dashpots() const { return dashpots_; }
 
   // --- state ---
   ParticleSet p;
@@ -114,7 +117,9 @@ class ParticleSolver final : public Solver {
   // corner in it, in group order; and each particle's element count (copies included).
   std::vector<int> chunk_start_, chunk_entry_, elem_count_;
   std::vector<Stress> particle_stress_old_;  // StressMemory::particles only
-  std::vector<int> no_dashpot_;  // particles carry no viscous boundary yet: all -1
+  std::vector<char> viscous_;       // per particle: on a viscous boundary (set-up)
+  std::vector<Dashpot> dashpots_;
+  std::vector<int> dashpot_of_;     // per particle: index into dashpots_, or -1
   MotionSums works_;  // accumulated works of the motion update
   double plastic_ = 0;
 };
