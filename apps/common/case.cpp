@@ -74,12 +74,97 @@ CaseOptions parse_case_options(const std::string& name, int argc, char** argv) {
 
 CaseRun::CaseRun(CaseOptions opt) : CaseRun(opt, load_scene(opt.scene)) {}
 
+namespace {
+
+// The contact law of a scene's contact relation: the scene's values, and where it gives none the
+// defaults of the softer material of the bodies it names (contact_law.hpp).
+coupling::ContactLaw contact_law(const Scene& s, const ContactSpec& c) {
+  const Material* soft = nullptr;
+  auto consider = [&](const std::string& body) {
+    const Material* m = nullptr;
+    for (const auto& b : s.blocks)
+      if (b.name == body) m = &s.materials.at(b.material);
+    for (const auto& p : s.particle_sets)
+      if (p.name == body) m = &s.materials.at(p.material);
+    if (m) soft = soft ? &coupling::softer(*soft, *m) : m;  // walls are rigid: no material
+  };
+  for (const auto& n : c.points) consider(n);
+  for (const auto& n : c.edges) consider(n);
+  coupling::ContactLaw law = coupling::default_contact_law(*soft, c.C, c.T, c.phi_deg);
+  if (c.kn > 0) law.kn = c.kn;
+  if (c.ks >= 0) law.ks = c.ks;
+  law.area = c.area;
+  law.depth = c.depth;
+  return law;
+}
+
+// The default skin of a contact relation: half the largest particle radius of its particle sets,
+// or, with block vertices only, 5% of the smallest rectangle block it names.
+double contact_skin(const Scene& s, const ContactSpec& c) {
+  if (c.skin > 0) return c.skin;
+  double r = 0, size = 1e300;
+  for (const auto& n : c.points) {
+    for (const auto& p : s.particle_sets)
+      if (p.name == n) r = std::max(r, p.packing.type == "random" ? p.packing.rmax : p.packing.radius);
+    for (const auto& b : s.blocks)
+      if (b.name == n) size = std::min({size, b.mesh.size[0], b.mesh.size[1]});
+  }
+  if (r > 0) return 0.5 * r;
+  return size < 1e300 ? 0.05 * size : 1e-3;
+}
+
+}  // namespace
+
 CaseRun::CaseRun(CaseOptions opt, Scene scene) : opt_(std::move(opt)), scene_(std::move(scene)) {
   set_threads(opt_.threads);
   if (opt_.model == "fem") {
-    build_blocks(scene_, opt_.level, blocks_);
+    if (!scene_.blocks.empty()) {
+      build_blocks(scene_, opt_.level, blocks_);
+      scheduler_.add(&blocks_);
+    }
     monitors_ = std::make_unique<BlockMonitors>(scene_, blocks_);
-    scheduler_.add(&blocks_);
+    // Particle sets beside the blocks, then the contacts between them (the coupling layer).
+    for (const auto& ps : scene_.particle_sets) {
+      if (opt_.level > 0 && ps.packing.type != "random")
+        throw InputError(scene_.file + ": --level refines only random particle sets ('" + ps.name + "' is " +
+                         ps.packing.type + ")");
+      sets_.push_back(pcmm::build_particles(scene_, ps, opt_.level));
+      scheduler_.add(sets_.back().get());
+    }
+    for (const auto& c : scene_.contacts) {
+      auto cs = std::make_unique<coupling::PointEdgeContacts>(c.name, contact_law(scene_, c), contact_skin(scene_, c));
+      for (const auto& n : c.points) {
+        bool block = false;
+        for (const auto& b : scene_.blocks) block = block || b.name == n;
+        if (block) cs->add_block_vertices(blocks_, block_index(blocks_, n));
+        else
+          for (std::size_t k = 0; k < sets_.size(); ++k)
+            if (scene_.particle_sets[k].name == n) cs->add_particles(*sets_[k]);
+      }
+      for (const auto& n : c.edges) {
+        bool block = false;
+        for (const auto& b : scene_.blocks) block = block || b.name == n;
+        if (block) {
+          cs->add_block_edges(blocks_, block_index(blocks_, n));
+          continue;
+        }
+        for (const auto& w : scene_.walls)
+          if (w.name == n) {
+            coupling::Wall wall;
+            wall.name = w.name;
+            wall.from[0] = w.from[0], wall.from[1] = w.from[1], wall.to[0] = w.to[0], wall.to[1] = w.to[1];
+            wall.removed_at = w.removed_at;
+            cs->add_wall(wall);
+          }
+      }
+      cs->finalize();
+      const coupling::ContactLaw& l = cs->law();
+      scene_.resolved["contacts_resolved"][c.name] = {{"K_n", l.kn}, {"K_s", l.ks}, {"C", l.cohesion}, {"T", l.tension},
+                                                      {"phi", l.phi_deg}, {"area", l.area > 0 ? nlohmann::json(l.area) : nlohmann::json("auto")},
+                                                      {"skin", contact_skin(scene_, c)}};
+      scheduler_.add(cs.get());
+      contacts_.push_back(std::move(cs));
+    }
   } else {
     const auto it = scene_.models.find(opt_.model);
     if (it == scene_.models.end()) {
@@ -111,6 +196,12 @@ std::string frame_name(const char* what, int k) {
 }
 }  // namespace
 
+const pcmm::ParticleSolver& CaseRun::particle_set(const std::string& name) const {
+  for (const auto& p : sets_)
+    if (p->name() == "particles '" + name + "'") return *p;
+  throw InputError(scene_.file + ": no particle set named '" + name + "'");
+}
+
 void CaseRun::run() {
   fs::create_directories(opt_.out);
   nlohmann::json resolved = scene_.resolved;
@@ -123,14 +214,31 @@ void CaseRun::run() {
   rc.t_end = t_end_;
   rc.progress = isatty(STDERR_FILENO) && !std::getenv("CI");
 
-  PvdSeries pvd(opt_.out + (particles_ ? "/particles.pvd" : "/blocks.pvd"));
+  // One series per body kind: the blocks, the particle model, and each particle set.
+  struct Series {
+    std::string stem;
+    std::function<void(const std::string&)> write;
+    PvdSeries pvd;
+  };
+  std::vector<Series> series;
+  if (particles_) series.push_back({"particles", [&](const std::string& f) { pcmm::write_particle_frame(f, *particles_); },
+                                    PvdSeries(opt_.out + "/particles.pvd")});
+  else if (blocks_.num_nodes() > 0)
+    series.push_back({"blocks", [&](const std::string& f) { write_block_frame(f, blocks_); }, PvdSeries(opt_.out + "/blocks.pvd")});
+  for (std::size_t k = 0; k < sets_.size(); ++k) {
+    const std::string stem = "particles_" + scene_.particle_sets[k].name;
+    const pcmm::ParticleSolver* ps = sets_[k].get();
+    series.push_back({stem, [ps](const std::string& f) { pcmm::write_particle_frame(f, *ps); }, PvdSeries(opt_.out + "/" + stem + ".pvd")});
+  }
   int frame = 0;
   auto write_frame = [&](double t) {
-    const std::string f = frame_name(particles_ ? "particles" : "blocks", frame++);
-    if (particles_) pcmm::write_particle_frame(opt_.out + "/" + f, *particles_);
-    else write_block_frame(opt_.out + "/" + f, blocks_);
-    pvd.add(t, f);
-    pvd.write();
+    for (Series& s : series) {
+      const std::string f = frame_name(s.stem.c_str(), frame);
+      s.write(opt_.out + "/" + f);
+      s.pvd.add(t, f);
+      s.pvd.write();
+    }
+    ++frame;
   };
   const double sample_dt = t_end_ / scene_.monitor_samples;
   const double frame_dt = scene_.frames > 0 ? t_end_ / scene_.frames : 0;
@@ -177,7 +285,10 @@ void CaseRun::run() {
   monitors_->write_csv(opt_.out + "/monitors.csv");
   if (monitors_->has_profile()) monitors_->write_profile_csv(opt_.out + "/profile.csv");
   const EnergyLedger l = scheduler_.ledger();
-  const long elements = blocks_.num_elements() + (particles_ ? particles_->elements().size() : 0);
+  long elements = blocks_.num_elements() + (particles_ ? particles_->elements().size() : 0);
+  long particles = particles_ ? particles_->size() : 0, point_edge = 0;
+  for (const auto& p : sets_) elements += p->elements().size(), particles += p->size();
+  for (const auto& c : contacts_) point_edge += static_cast<long>(c->contacts().size());
   summary_ = {
       {"case", opt_.name},
       {"scene", scene_.name},
@@ -192,11 +303,12 @@ void CaseRun::run() {
       {"dt_limited_by", result_.dt_limited_by},
       {"equilibrium_ratio", result_.equilibrium_ratio},
       {"nodes", blocks_.num_nodes()},
-      {"particles", particles_ ? particles_->size() : 0},
+      {"particles", particles},
+      {"point_edge_contacts", point_edge},
       {"elements", elements},
       {"contacts", particles_ ? static_cast<long>(particles_->touching().nbr.size() / 2) : 0L},
       {"element_steps_per_s", wall > 0 ? elements * static_cast<double>(result_.steps) / wall : 0.0},
-      {"particle_steps_per_s", wall > 0 && particles_ ? particles_->size() * static_cast<double>(result_.steps) / wall : 0.0},
+      {"particle_steps_per_s", wall > 0 ? particles * static_cast<double>(result_.steps) / wall : 0.0},
       {"peak_rss_mb", peak_rss_mb()},
       {"energy",
        {{"kinetic", l.kinetic},

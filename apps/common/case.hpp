@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cdem/coupling/point_edge_contacts.hpp"
 #include "cdem/fem/block_solver.hpp"
 #include "cdem/fem/monitors.hpp"
 #include "cdem/fem/scene.hpp"
@@ -51,6 +52,12 @@ class CaseRun {
   const Scene& scene() const { return scene_; }
   BlockSolver& blocks() { return blocks_; }
   const pcmm::ParticleSolver* particles() const { return particles_.get(); }
+  // The scene's particle sets (bodies of particles beside the blocks) and contact relations.
+  const std::vector<std::unique_ptr<pcmm::ParticleSolver>>& particle_sets() const { return sets_; }
+  const pcmm::ParticleSolver& particle_set(const std::string& name) const;
+  const std::vector<std::unique_ptr<coupling::PointEdgeContacts>>& contact_sets() const { return contacts_; }
+  // Called after every step, after the monitors and frames (a case's own histories).
+  void add_observer(Scheduler::Observer o) { scheduler_.add_observer(std::move(o)); }
   const Monitors& monitors() const { return *monitors_; }
   const RunResult& result() const { return result_; }
   const nlohmann::json& summary() const { return summary_; }
@@ -61,6 +68,8 @@ class CaseRun {
   Scene scene_;
   BlockSolver blocks_;
   std::unique_ptr<pcmm::ParticleSolver> particles_;
+  std::vector<std::unique_ptr<pcmm::ParticleSolver>> sets_;
+  std::vector<std::unique_ptr<coupling::PointEdgeContacts>> contacts_;
   Scheduler scheduler_;
   std::unique_ptr<Monitors> monitors_;
   RunResult result_;

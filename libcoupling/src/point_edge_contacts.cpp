@@ -365,7 +365,7 @@ DtEstimate PointEdgeContacts::stable_dt() const {
   double w2 = 0;
   for (std::size_t q = 0; q < sources_.size(); ++q)
     for (std::size_t i = 0; i < k[q].size(); ++i) {
-      if (k[q][i] == 0) continue;
+      if (k[q][i] == 0 || !std::isfinite((*sources_[q].m)[i])) continue;  // a wall does not move
       const double w2i = k[q][i] * (1.0 / (*sources_[q].m)[i] + inv_partner[q][i]);
       if (w2i > w2 || !(w2i == w2i)) {
         w2 = w2i;

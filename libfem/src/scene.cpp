@@ -70,6 +70,39 @@ MeshSpec parse_mesh(Params p) {
   return m;
 }
 
+// A packing (the particle layout of a model or of a particle set); rmax receives the largest radius.
+PackingSpec parse_packing(Params pk, double* rmax) {
+  PackingSpec k;
+  k.type = pk.choice("type", "", {"regular", "cross", "random", "file"});
+  if (k.type == "regular" || k.type == "cross") {
+    k.radius = *rmax = pk.number("radius", Range::positive());
+    const auto f = pk.numbers("first", 2);
+    const auto c = pk.numbers("count", 2, Range::closed(1, 1e7));
+    k.first[0] = f[0], k.first[1] = f[1];
+    k.count[0] = static_cast<int>(c[0]), k.count[1] = static_cast<int>(c[1]);
+    if (k.count[0] != c[0] || k.count[1] != c[1]) pk.fail("count", "must be whole numbers");
+  } else if (k.type == "random") {
+    const auto b = pk.numbers("box", 4);
+    for (int i = 0; i < 4; ++i) k.box[i] = b[i];
+    if (!(b[2] > b[0] && b[3] > b[1])) pk.fail("box", "must be [x0, y0, x1, y1] with x1 > x0 and y1 > y0");
+    const auto r = pk.numbers("radius", 2, Range::positive());
+    if (!(r[1] >= r[0])) pk.fail("radius", "must be [rmin, rmax] with rmax >= rmin");
+    k.rmin = r[0], k.rmax = *rmax = r[1];
+    k.seed = pk.integer("seed", 1, Range::closed(0, 2e9));
+    k.overlap_tol = pk.number("overlap_tol", 1e-3, Range::half_open(0.0, 0.5));
+  } else {
+    k.file = pk.text("file");
+  }
+  pk.finish();
+  return k;
+}
+
+// A segment of two points.
+void parse_point(Params& p, const std::string& key, double out[2]) {
+  const auto v = p.numbers(key, 2);
+  out[0] = v[0], out[1] = v[1];
+}
+
 Selection parse_selection(Params& p, const Scene& s) {
   Selection w;
   w.block = p.text("block");
@@ -151,30 +184,8 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
       if (!body) m.fail("body", "names no block of the scene: '" + pm.body + "'");
       pm.material = m.text("material", body->material);
       if (!s.materials.count(pm.material)) m.fail("material", "names no material of the scene: '" + pm.material + "'");
-      Params pk = m.object("packing");
-      PackingSpec& k = pm.packing;
-      k.type = pk.choice("type", "", {"regular", "cross", "random", "file"});
       double rmax = 0;
-      if (k.type == "regular" || k.type == "cross") {
-        k.radius = rmax = pk.number("radius", Range::positive());
-        const auto f = pk.numbers("first", 2);
-        const auto c = pk.numbers("count", 2, Range::closed(1, 1e7));
-        k.first[0] = f[0], k.first[1] = f[1];
-        k.count[0] = static_cast<int>(c[0]), k.count[1] = static_cast<int>(c[1]);
-        if (k.count[0] != c[0] || k.count[1] != c[1]) pk.fail("count", "must be whole numbers");
-      } else if (k.type == "random") {
-        const auto b = pk.numbers("box", 4);
-        for (int i = 0; i < 4; ++i) k.box[i] = b[i];
-        if (!(b[2] > b[0] && b[3] > b[1])) pk.fail("box", "must be [x0, y0, x1, y1] with x1 > x0 and y1 > y0");
-        const auto r = pk.numbers("radius", 2, Range::positive());
-        if (!(r[1] >= r[0])) pk.fail("radius", "must be [rmin, rmax] with rmax >= rmin");
-        k.rmin = r[0], k.rmax = rmax = r[1];
-        k.seed = pk.integer("seed", 1, Range::closed(0, 2e9));
-        k.overlap_tol = pk.number("overlap_tol", 1e-3, Range::half_open(0.0, 0.5));
-      } else {
-        k.file = pk.text("file");
-      }
-      pk.finish();
+      pm.packing = parse_packing(m.object("packing"), &rmax);
       pm.delta = m.number("delta", Range::non_negative());
       // Default skin: a quarter of the search cutoff's particle part plus delta, so that candidate
       // lists are rebuilt every few dozen steps of ordinary motion.
@@ -183,6 +194,79 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
       s.models[name] = pm;
     }
     models->finish();
+  }
+
+  // Names of the bodies (blocks, particle sets, walls) must not repeat: contacts name them.
+  auto taken = [&](const std::string& n) {
+    for (const auto& b : s.blocks)
+      if (b.name == n) return true;
+    for (const auto& p : s.particle_sets)
+      if (p.name == n) return true;
+    for (const auto& w : s.walls)
+      if (w.name == n) return true;
+    return false;
+  };
+  for (Params m : root.objects("particles")) {
+    ParticleModelSpec pm;
+    pm.name = pm.body = m.text("name");
+    if (taken(pm.name)) m.fail("name", "repeats the body name '" + pm.name + "'");
+    pm.material = m.text("material");
+    if (!s.materials.count(pm.material)) m.fail("material", "names no material of the scene: '" + pm.material + "'");
+    double rmax = 0;
+    pm.packing = parse_packing(m.object("packing"), &rmax);
+    pm.delta = m.number("delta", Range::non_negative());
+    pm.skin = m.number("skin", 0.25 * (2 * rmax + pm.delta), Range::non_negative());
+    m.finish();
+    s.particle_sets.push_back(pm);
+  }
+  for (Params w : root.objects("walls")) {
+    WallSpec ws;
+    ws.name = w.text("name");
+    if (taken(ws.name)) w.fail("name", "repeats the body name '" + ws.name + "'");
+    parse_point(w, "from", ws.from);
+    parse_point(w, "to", ws.to);
+    if (ws.from[0] == ws.to[0] && ws.from[1] == ws.to[1]) w.fail("to", "equals 'from': a wall needs a length");
+    ws.removed_at = w.number("removed_at", 1e300, Range::non_negative());
+    w.finish();
+    s.walls.push_back(ws);
+  }
+  for (Params c : root.objects("contacts")) {
+    ContactSpec cs;
+    cs.name = c.text("name");
+    cs.points = c.texts("points", {});
+    cs.edges = c.texts("edges", {});
+    if (cs.points.empty()) c.fail("points", "must name at least one particle set or block");
+    if (cs.edges.empty()) c.fail("edges", "must name at least one block or wall");
+    auto is_block = [&](const std::string& n) {
+      for (const auto& b : s.blocks)
+        if (b.name == n) return true;
+      return false;
+    };
+    auto is_set = [&](const std::string& n) {
+      for (const auto& p : s.particle_sets)
+        if (p.name == n) return true;
+      return false;
+    };
+    auto is_wall = [&](const std::string& n) {
+      for (const auto& w : s.walls)
+        if (w.name == n) return true;
+      return false;
+    };
+    for (const auto& n : cs.points)
+      if (!is_block(n) && !is_set(n)) c.fail("points", "names no block or particle set of the scene: '" + n + "'");
+    for (const auto& n : cs.edges)
+      if (!is_block(n) && !is_wall(n)) c.fail("edges", "names no block or wall of the scene: '" + n + "'");
+    // Absent stiffnesses take the defaults of the softer material (the run prints them).
+    if (c.has("K_n")) cs.kn = c.number("K_n", Range::positive());
+    if (c.has("K_s")) cs.ks = c.number("K_s", Range::non_negative());
+    cs.C = c.number("C", 0.0, Range::non_negative());
+    cs.T = c.number("T", 0.0, Range::non_negative());
+    cs.phi_deg = c.number("phi", 0.0, Range::half_open(0.0, 90.0));
+    cs.area = c.number("area", 0.0, Range::non_negative());
+    cs.depth = c.number("depth", 0.0, Range::non_negative());
+    cs.skin = c.number("skin", 0.0, Range::non_negative());
+    c.finish();
+    s.contacts.push_back(cs);
   }
 
   for (Params b : root.objects("boundaries")) {
@@ -272,7 +356,7 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
     s.resolved["output"] = {{"frames", s.frames}};
   }
   root.finish();
-  if (s.blocks.empty()) throw InputError(file + ": the scene has no blocks");
+  if (s.blocks.empty() && s.particle_sets.empty()) throw InputError(file + ": the scene has no blocks and no particles");
   return s;
 }
 

@@ -85,6 +85,27 @@ struct ParticleModelSpec {
   double skin = 0;   // candidate lists are built at cutoff + skin
 };
 
+// A rigid wall of the scene (METHOD.md 10): a segment with the material on the left of from -> to
+// (a container's walls listed counter-clockwise around it); a gate is removed at removed_at.
+struct WallSpec {
+  std::string name;
+  double from[2] = {0, 0}, to[2] = {0, 0};
+  double removed_at = 1e300;  // s
+};
+
+// A contact relation (METHOD.md 8), built by the coupling layer: the points (particle sets, or
+// blocks' boundary vertices) against the edges (blocks' boundary edges, or walls). A point never
+// touches its own body. Zero stiffness, skin or depth mean the defaults of libcoupling's
+// contact_law.hpp: K_n = M and K_s = G of the softer material of the bodies named.
+struct ContactSpec {
+  std::string name;
+  std::vector<std::string> points, edges;
+  double kn = 0, ks = -1;      // N/m per m; ks < 0: default
+  double C = 0, T = 0, phi_deg = 0;
+  double area = 0;             // contact area A (m, per unit thickness); 0: 2R, or a vertex's tributary length
+  double depth = 0, skin = 0;  // m; 0: defaults
+};
+
 struct Scene {
   std::string name, file;
   std::map<std::string, Material> materials;
@@ -98,6 +119,9 @@ struct Scene {
   std::vector<ReactionMonitorSpec> reactions;
   ProfileSpec profile;
   std::map<std::string, ParticleModelSpec> models;  // by model name
+  std::vector<ParticleModelSpec> particle_sets;      // bodies made of particles (body = their name)
+  std::vector<WallSpec> walls;
+  std::vector<ContactSpec> contacts;
   int monitor_samples = 2000;  // rows of monitors.csv over the run, at most
   int frames = 20;             // VTK frames over the run
   nlohmann::json resolved;     // every value used, defaults included

@@ -1,0 +1,123 @@
+// Case F of CASES.md: a water column (PCMM particles, G = 0) released against stacked blocks in a
+// tank, and the water-only dam break.
+//
+// The water is held at t < 0 by a gate that is removed at t = 0; it runs along the floor and hits
+// the blocks (four columns or two, four blocks high; block-block contact C = 0, phi = 25, T = 0).
+// Monitors: the surge front (the largest x of a water particle that touches at least two others,
+// so that splashes do not count) and each block's displacement and rotation (the rigid rotation
+// that best fits its nodes). The front is compared with Ritter's shallow-water front speed
+// 2 sqrt(g H) from the gate (an upper bound: Ritter neglects the floor's friction and the column's
+// initial vertical acceleration, and real fronts run behind it).
+//
+// --weakly-compressible lowers the water's bulk modulus so that its sound speed is 10 x the
+// largest flow speed, 2 sqrt(g H): a step about 19 x longer than at K = 2 GPa.
+//
+// Sample runs:
+//   water_blocks --scene scenes/water_four_columns.json --weakly-compressible --out out/water_four_wc
+//   water_blocks --scene scenes/dam_break.json --quick
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "case.hpp"
+
+using namespace cdem;
+
+int main(int argc, char** argv) {
+  return case_main([&] {
+    // 1. Options: the case's own, then the common ones.
+    bool weak = false;
+    std::vector<char*> args;
+    for (int i = 0; i < argc; ++i) {
+      if (std::strcmp(argv[i], "--weakly-compressible") == 0) weak = true;
+      else args.push_back(argv[i]);
+    }
+    CaseOptions opt = parse_case_options("water_blocks", static_cast<int>(args.size()), args.data());
+    Scene scene = load_scene(opt.scene);
+
+    // 2. The water column's height, and the weakly compressible bulk modulus K = rho (10 u)^2.
+    const ParticleModelSpec& water = scene.particle_sets.at(0);
+    const double H = water.packing.box[3], g = std::abs(scene.gravity[1]), u = 2 * std::sqrt(g * H);
+    Material& wm = scene.materials.at(water.material);
+    const double K_full = wm.K;
+    if (weak) {
+      wm.K = wm.rho * (10 * u) * (10 * u);
+      wm.finalize();
+      scene.resolved["materials"][water.material]["K"] = wm.K;
+      scene.resolved["weakly_compressible"] = {{"K", wm.K}, {"K_full", K_full}, {"flow_speed", u}};
+    }
+
+    // 3. Monitors: the front and every block's motion, each step a row at the monitors' rate.
+    CaseRun run(opt, scene);
+    const pcmm::ParticleSolver& w = run.particle_set(water.name);
+    const BlockSolver& b = run.blocks();
+    std::filesystem::create_directories(opt.out);
+    std::ofstream csv(opt.out + "/water_blocks.csv");
+    csv.precision(8);
+    csv << "t,front";
+    for (const Block& blk : b.blocks()) csv << "," << blk.name << ".ux," << blk.name << ".uy," << blk.name << ".rot";
+    csv << "\n";
+    auto front = [&] {
+      double f = 0;
+      const auto& t = w.touching();
+      for (int i = 0; i < w.size(); ++i)
+        if (t.start[i + 1] - t.start[i] >= 2) f = std::max(f, w.p.x[2 * i]);
+      return f;
+    };
+    // Centroid displacement and the rotation that best fits the nodes (degrees, counter-clockwise).
+    auto motion = [&](const Block& blk) {
+      double c0[2] = {0, 0}, c[2] = {0, 0};
+      const int n = blk.node_end - blk.node_begin;
+      for (int k = blk.node_begin; k < blk.node_end; ++k)
+        for (int q = 0; q < 2; ++q) c0[q] += b.x0[2 * k + q] / n, c[q] += b.x[2 * k + q] / n;
+      double cr = 0, dt = 0;
+      for (int k = blk.node_begin; k < blk.node_end; ++k) {
+        const double ax = b.x0[2 * k] - c0[0], ay = b.x0[2 * k + 1] - c0[1], bx = b.x[2 * k] - c[0], by = b.x[2 * k + 1] - c[1];
+        cr += ax * by - ay * bx, dt += ax * bx + ay * by;
+      }
+      return std::array<double, 3>{c[0] - c0[0], c[1] - c0[1], std::atan2(cr, dt) * 180 / M_PI};
+    };
+    const double every = run.t_end() / scene.monitor_samples;
+    double next = 0, front_max = 0;
+    std::vector<double> peak_rot(b.blocks().size(), 0.0);
+    auto sample = [&](double t) {
+      const double f = front();
+      front_max = std::max(front_max, f);
+      csv << t << "," << f;
+      for (std::size_t k = 0; k < b.blocks().size(); ++k) {
+        const auto m = motion(b.blocks()[k]);
+        peak_rot[k] = std::max(peak_rot[k], std::abs(m[2]));
+        csv << "," << m[0] << "," << m[1] << "," << m[2];
+      }
+      csv << std::endl;  // flushed: a long run's history can be watched
+    };
+    run.add_observer([&](const StepInfo& s, const RunResult&) {
+      if (s.t + 1e-12 >= next) {
+        sample(s.t);
+        next += every;
+      }
+    });
+    sample(0.0);
+    run.run();
+    csv.close();
+
+    // 4. Summary: the front against Ritter's, and which blocks turned over (a rotation past 45
+    // degrees) or moved.
+    const double x_gate = water.packing.box[2];
+    run.value("front_final_m", front());
+    run.value("front_ritter_m", x_gate + u * run.result().t);
+    run.value("water_K_pa", wm.K);
+    run.value("water_particles", w.size());
+    int toppled = 0;
+    double max_ux = 0;
+    for (std::size_t k = 0; k < b.blocks().size(); ++k) {
+      toppled += peak_rot[k] > 45;
+      max_ux = std::max(max_ux, std::abs(motion(b.blocks()[k])[0]));
+    }
+    run.value("blocks_toppled", toppled);
+    run.value("blocks_max_ux_m", max_ux);
+    run.finish();
+  });
+}
