@@ -182,3 +182,39 @@ TEST(CouplingContacts, VertexHitHasOneSpringAndNoExtraPenetration) {
     EXPECT_NEAR(s.particle->p.v[0], 0.0, 1e-12) << "x " << x;  // straight up: the normal is vertical
   }
 }
+
+TEST(CouplingContacts, RigidWallAndRemovableGate) {
+  // A particle at 1 m/s against a wall at x = 0 (the material on its right: from (0, 1) to (0, -1)).
+  // Standing, the wall sends it back at 1 m/s (frictionless, elastic), and the impulse on the wall
+  // is the particle's momentum change 2 m v. Removed at t = 0, the gate lets it through.
+  for (double removed : {1e300, 0.0}) {
+    const Material m = test::elastic(1000, 1e8, 0.25);
+    pcmm::ParticleSolver p("p", m, {{0.0052, 0.0, 0.005}}, 0.0, 0.005);
+    p.finalize();
+    p.p.v[0] = -1.0;
+    Wall gate;
+    gate.name = "gate";
+    gate.from[0] = 0, gate.from[1] = 1, gate.to[0] = 0, gate.to[1] = -1;
+    gate.removed_at = removed;
+    PointEdgeContacts c("p-gate", default_contact_law(m), 0.0025);
+    c.add_particles(p);
+    c.add_wall(gate);
+    c.finalize();
+    Scheduler sch;
+    sch.add(&p), sch.add(&c);
+    double impulse = 0;
+    sch.add_observer([&](const StepInfo& s, const RunResult&) { impulse += c.wall_force("gate")[0] * s.dt; });
+    RunControl rc;
+    rc.t_end = 0.01;
+    rc.safety = 0.1;
+    sch.run(rc);
+    if (removed > 1) {
+      EXPECT_NEAR(p.p.v[0], 1.0, 0.01);  // elastic to the discretisation (about 40 steps of contact)
+      EXPECT_NEAR(impulse, -2 * p.p.mass[0] * 1.0, 0.01 * 2 * p.p.mass[0]);
+    } else {
+      EXPECT_EQ(p.p.v[0], -1.0);
+      EXPECT_LT(p.p.x[0], -0.001);
+      EXPECT_EQ(impulse, 0.0);
+    }
+  }
+}

@@ -1,0 +1,75 @@
+#!/usr/bin/python3
+"""Case F figures from water_blocks runs: the surge front against time, with Ritter's
+shallow-water front x_gate + 2 sqrt(g H) t (the classical dam-break bound: it neglects the floor's
+resistance and the column's initial vertical acceleration, so measured fronts run behind it), and
+each block's horizontal displacement and rotation.
+
+Usage:
+    /usr/bin/python3 scripts/plot_water_blocks.py <out.png> <label>=<run dir> [<label>=<run dir> ...]
+
+Reads <run dir>/water_blocks.csv and scene_resolved.json (the column's width and height).
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+G = 9.81
+
+
+def read(run):
+    with open(os.path.join(run, "water_blocks.csv")) as f:
+        rows = list(csv.reader(f))
+    head, data = rows[0], [[float(v) for v in r] for r in rows[1:] if r]
+    cols = {h: [r[i] for r in data] for i, h in enumerate(head)}
+    with open(os.path.join(run, "scene_resolved.json")) as f:
+        scene = json.load(f)
+    box = scene["particles"][0]["packing"]["box"]
+    return cols, box[2], box[3]
+
+
+def main():
+    if len(sys.argv) < 3:
+        print(__doc__)
+        return 2
+    png, runs = sys.argv[1], [a.split("=", 1) for a in sys.argv[2:]]
+    blocks = any(any(k.endswith(".rot") for k in read(r)[0]) for _, r in runs)
+    fig, axes = plt.subplots(1, 3 if blocks else 1, figsize=(15 if blocks else 6, 4.5), squeeze=False)
+    ax = axes[0][0]
+    for label, run in runs:
+        cols, x_gate, H = read(run)
+        ax.plot(cols["t"], cols["front"], label=f"front, {label}")
+        if blocks:
+            for k in cols:
+                if k.endswith(".ux"):
+                    axes[0][1].plot(cols["t"], cols[k], lw=0.8, label=f"{k[:-3]} {label}")
+                    axes[0][2].plot(cols["t"], cols[k[:-3] + ".rot"], lw=0.8)
+    t_end = max(read(r)[0]["t"][-1] for _, r in runs)
+    ax.plot([0, t_end], [x_gate, x_gate + 2 * math.sqrt(G * H) * t_end], "k--",
+            label="Ritter: $x_{gate} + 2\\sqrt{gH}\\,t$")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("surge front x (m)")
+    ax.set_ylim(0, None)
+    ax.legend(fontsize=8)
+    ax.set_title(f"Surge front (column {x_gate:.2f} m x {H:.2f} m)")
+    if blocks:
+        axes[0][1].set_xlabel("t (s)")
+        axes[0][1].set_ylabel("block ux (m)")
+        axes[0][1].set_title("Block horizontal displacement")
+        axes[0][1].legend(fontsize=5, ncol=2)
+        axes[0][2].set_xlabel("t (s)")
+        axes[0][2].set_ylabel("block rotation (deg, ccw)")
+        axes[0][2].set_title("Block rotation")
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
