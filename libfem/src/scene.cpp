@@ -97,7 +97,19 @@ PackingSpec parse_packing(Params pk, double* rmax) {
   return k;
 }
 
-// A segment of two points.
+// What a particle model and a particle set share: the material's check, the packing, delta and the
+// skin.
+void parse_particles(Params& m, const Scene& s, ParticleModelSpec& pm) {
+  if (!s.materials.count(pm.material)) m.fail("material", "names no material of the scene: '" + pm.material + "'");
+  double rmax = 0;
+  pm.packing = parse_packing(m.object("packing"), &rmax);
+  pm.delta = m.number("delta", Range::non_negative());
+  // Default skin: a quarter of the search cutoff's particle part plus delta, so that candidate
+  // lists are rebuilt every few dozen steps of ordinary motion.
+  pm.skin = m.number("skin", 0.25 * (2 * rmax + pm.delta), Range::non_negative());
+}
+
+// A point given as two numbers.
 void parse_point(Params& p, const std::string& key, double out[2]) {
   const auto v = p.numbers(key, 2);
   out[0] = v[0], out[1] = v[1];
@@ -183,13 +195,7 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
         if (b.name == pm.body) body = &b;
       if (!body) m.fail("body", "names no block of the scene: '" + pm.body + "'");
       pm.material = m.text("material", body->material);
-      if (!s.materials.count(pm.material)) m.fail("material", "names no material of the scene: '" + pm.material + "'");
-      double rmax = 0;
-      pm.packing = parse_packing(m.object("packing"), &rmax);
-      pm.delta = m.number("delta", Range::non_negative());
-      // Default skin: a quarter of the search cutoff's particle part plus delta, so that candidate
-      // lists are rebuilt every few dozen steps of ordinary motion.
-      pm.skin = m.number("skin", 0.25 * (2 * rmax + pm.delta), Range::non_negative());
+      parse_particles(m, s, pm);
       m.finish();
       s.models[name] = pm;
     }
@@ -211,11 +217,7 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
     pm.name = pm.body = m.text("name");
     if (taken(pm.name)) m.fail("name", "repeats the body name '" + pm.name + "'");
     pm.material = m.text("material");
-    if (!s.materials.count(pm.material)) m.fail("material", "names no material of the scene: '" + pm.material + "'");
-    double rmax = 0;
-    pm.packing = parse_packing(m.object("packing"), &rmax);
-    pm.delta = m.number("delta", Range::non_negative());
-    pm.skin = m.number("skin", 0.25 * (2 * rmax + pm.delta), Range::non_negative());
+    parse_particles(m, s, pm);
     m.finish();
     s.particle_sets.push_back(pm);
   }
