@@ -6,6 +6,10 @@ each block's horizontal displacement and rotation.
 
 Usage:
     /usr/bin/python3 scripts/plot_water_blocks.py <out.png> <label>=<run dir> [<label>=<run dir> ...]
+    /usr/bin/python3 scripts/plot_water_blocks.py --snapshots <out.png> <run dir> K1 K2 ...
+
+The second form draws frames K1, K2, ... of a run (read with VTK's XML reader, as ParaView
+reads them): water particles as discs coloured by their mean stress, blocks as triangles.
 
 Reads <run dir>/water_blocks.csv and scene_resolved.json (the column's width and height).
 """
@@ -34,7 +38,59 @@ def read(run):
     return cols, box[2], box[3]
 
 
+def read_vtu(path):
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(path)
+    r.Update()
+    g = r.GetOutput()
+    pts = vtk_to_numpy(g.GetPoints().GetData())
+    pd = g.GetPointData()
+    arrays = {pd.GetArrayName(i): vtk_to_numpy(pd.GetArray(i)) for i in range(pd.GetNumberOfArrays())}
+    tris = []
+    for c in range(g.GetNumberOfCells()):
+        cell = g.GetCell(c)
+        if cell.GetNumberOfPoints() == 3:
+            tris.append([cell.GetPointId(k) for k in range(3)])
+    return pts, arrays, tris
+
+
+def snapshots(png, run, frames):
+    import re
+
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle, Polygon
+
+    with open(os.path.join(run, "particles_water.pvd")) as f:
+        steps = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', f.read())
+    fig, axes = plt.subplots(len(frames), 1, figsize=(10, 2.6 * len(frames)), squeeze=False)
+    for ax, k in zip(axes[:, 0], frames):
+        t, name = steps[k]
+        pts, arr, _ = read_vtu(os.path.join(run, name))
+        discs = [Circle((x, y), r) for (x, y, _), r in zip(pts, arr["radius"])]
+        pc = PatchCollection(discs, cmap="viridis", linewidths=0)
+        pc.set_array(-arr["mean_stress"] / 1e3)
+        ax.add_collection(pc)
+        blocks = os.path.join(run, name.replace("particles_water", "blocks"))
+        if os.path.exists(blocks):
+            bp, _, tris = read_vtu(blocks)
+            ax.add_collection(PatchCollection([Polygon(bp[t, :2]) for t in tris], facecolor="#b07040",
+                                              edgecolor="k", linewidths=0.3))
+        ax.set_aspect("equal")
+        ax.set_xlim(0, 3.3)
+        ax.set_ylim(0, 1.45)
+        ax.set_title(f"t = {float(t):.3f} s", fontsize=9)
+        fig.colorbar(pc, ax=ax, label="pressure (kPa)", shrink=0.8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=100)
+    return 0
+
+
 def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--snapshots":
+        return snapshots(sys.argv[2], sys.argv[3], [int(k) for k in sys.argv[4:]])
     if len(sys.argv) < 3:
         print(__doc__)
         return 2

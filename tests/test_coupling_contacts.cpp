@@ -94,7 +94,8 @@ struct Slide {
   std::unique_ptr<PointEdgeContacts> contacts;
   Scheduler sch;
   std::vector<double> fn, fs, y, overlap;
-  Slide(int nx, double x0, double y0, double vx, double vy, double phi, double gravity, bool drive_x) {
+  Slide(int nx, double x0, double y0, double vx, double vy, double phi, double gravity, bool drive_x,
+        double skin = 0.0025) {
     const double W = 0.2, H = 0.05, r = 0.005;
     // The block is fixed; so heavy and soft that neither its elements nor its node masses set the
     // step (the spring with the particle does), whatever its mesh.
@@ -108,7 +109,7 @@ struct Slide {
     particle->p.v[0] = vx, particle->p.v[1] = vy;
     if (drive_x) particle->prescribe_velocity(0, 0, particle->add_velocity_function(VelocityFunction{VelocityFunction::Kind::constant, vx}));
     ContactLaw law = default_contact_law(water, 0, 0, phi);
-    contacts = std::make_unique<PointEdgeContacts>("p-floor", law, 0.5 * r);
+    contacts = std::make_unique<PointEdgeContacts>("p-floor", law, skin);
     contacts->add_particles(*particle);
     contacts->add_block_edges(blocks, 0);
     contacts->finalize();
@@ -152,6 +153,17 @@ TEST(CouplingContacts, CrossingChainedEdgesEqualsOneEdge) {
     EXPECT_LT(dmax, 1e-9 * fmax) << "phi " << phi;
     EXPECT_NEAR(eight.particle->p.x[0], 0.012 + 0.5 * 0.1, 1e-9);
   }
+}
+
+TEST(CouplingContacts, SpringHistorySurvivesCandidateRebuilds) {
+  // History lives with the (point, edge) pairs, not in the candidate rows: a skin so small that
+  // the rows are rebuilt nearly every step gives the same forces, bit for bit, as one rebuilt
+  // rarely (the skin only widens the rows; the exact test decides the contacts).
+  Slide rare(8, 0.012, 0.055, 0.5, 0.0, 20.0, 9.81, true, 0.01), often(8, 0.012, 0.055, 0.5, 0.0, 20.0, 9.81, true, 1e-6);
+  rare.run(0.05, 0.5), often.run(0.05, 0.5);
+  EXPECT_GT(often.contacts->candidates().builds(), 20 * rare.contacts->candidates().builds());
+  EXPECT_EQ(rare.fn, often.fn);
+  EXPECT_EQ(rare.fs, often.fs);
 }
 
 TEST(CouplingContacts, VertexHitHasOneSpringAndNoExtraPenetration) {
