@@ -212,6 +212,11 @@ TEST(CouplingContacts, RigidWallAndRemovableGate) {
     c.add_particles(p);
     c.add_wall(gate);
     c.finalize();
+    // The spring sets the step (the particle has no element; the wall is infinitely heavy):
+    // 2 sqrt(m / K_n), named by the pair.
+    const DtEstimate est = c.stable_dt();
+    EXPECT_NEAR(est.dt, 2 * std::sqrt(p.p.mass[0] / c.law().kn), 1e-15);
+    EXPECT_EQ(est.limited_by, "contacts 'p-gate' spring particles 'p' particle 0 - wall 'gate'");
     Scheduler sch;
     sch.add(&p), sch.add(&c);
     double impulse = 0;

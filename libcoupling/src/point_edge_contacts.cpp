@@ -332,35 +332,41 @@ DtEstimate PointEdgeContacts::stable_dt() const {
   const double K = std::max(law_.kn, law_.ks);
   const auto& start = cand_.start();
   const auto& index = cand_.index();
-  // Per source array entry: summed stiffness and the largest partner inverse mass.
+  // Per source array entry: summed stiffness, the largest partner inverse mass, and the pair
+  // (point, edge) of that partner's spring, which names the limit.
   std::vector<std::vector<double>> k(sources_.size()), inv_partner(sources_.size());
-  std::vector<std::vector<int>> who(sources_.size());  // a point (>= 0) or an edge node (-2 - n) there
+  std::vector<std::vector<std::array<int, 2>>> pair(sources_.size());
   for (std::size_t q = 0; q < sources_.size(); ++q) {
     const std::size_t n = sources_[q].m->size();
-    k[q].assign(n, 0.0), inv_partner[q].assign(n, 0.0), who[q].assign(n, -1);
+    k[q].assign(n, 0.0), inv_partner[q].assign(n, 0.0), pair[q].assign(n, {-1, -1});
   }
   auto mass = [&](int src, int idx) { return (*sources_[src].m)[idx]; };
-  auto add = [&](int src, int idx, double kk, double m_partner, int tag) {
+  auto add = [&](int src, int idx, double kk, double m_partner, int p, int e) {
     k[src][idx] += kk;
-    inv_partner[src][idx] = std::max(inv_partner[src][idx], 1.0 / m_partner);
-    if (who[src][idx] == -1) who[src][idx] = tag;
+    if (1.0 / m_partner >= inv_partner[src][idx]) inv_partner[src][idx] = 1.0 / m_partner, pair[src][idx] = {p, e};
   };
-  auto edge_mass = [&](int e) {
-    return std::min(mass(node_src_[edge_a_[e]], node_idx_[edge_a_[e]]), mass(node_src_[edge_b_[e]], node_idx_[edge_b_[e]]));
+  auto lighter_node = [&](int e) {
+    const int a = edge_a_[e], b = edge_b_[e];
+    return mass(node_src_[a], node_idx_[a]) <= mass(node_src_[b], node_idx_[b]) ? a : b;
   };
   std::vector<char> live(num_points(), 0);
   for (const PointEdgeContact& c : contacts_) {
     live[c.point] = 1;
     const double mp = mass(point_src_[c.point], point_idx_[c.point]);
-    add(point_src_[c.point], point_idx_[c.point], K, edge_mass(c.edge), c.point);
-    add(node_src_[edge_a_[c.edge]], node_idx_[edge_a_[c.edge]], c.wi * K, mp, -2 - edge_a_[c.edge]);
-    add(node_src_[edge_b_[c.edge]], node_idx_[edge_b_[c.edge]], c.wj * K, mp, -2 - edge_b_[c.edge]);
+    const int n = lighter_node(c.edge);
+    add(point_src_[c.point], point_idx_[c.point], K, mass(node_src_[n], node_idx_[n]), c.point, c.edge);
+    add(node_src_[edge_a_[c.edge]], node_idx_[edge_a_[c.edge]], c.wi * K, mp, c.point, c.edge);
+    add(node_src_[edge_b_[c.edge]], node_idx_[edge_b_[c.edge]], c.wj * K, mp, c.point, c.edge);
   }
   for (int p = 0; p < num_points(); ++p) {
     if (live[p] || start[p] == start[p + 1]) continue;
+    int arg = index[start[p]];
     double m_edge = kInf;
-    for (int q = start[p]; q < start[p + 1]; ++q) m_edge = std::min(m_edge, edge_mass(index[q]));
-    add(point_src_[p], point_idx_[p], K, m_edge, p);
+    for (int q = start[p]; q < start[p + 1]; ++q) {
+      const int n = lighter_node(index[q]);
+      if (mass(node_src_[n], node_idx_[n]) < m_edge) m_edge = mass(node_src_[n], node_idx_[n]), arg = index[q];
+    }
+    add(point_src_[p], point_idx_[p], K, m_edge, p, arg);
   }
   double w2 = 0;
   for (std::size_t q = 0; q < sources_.size(); ++q)
@@ -369,8 +375,7 @@ DtEstimate PointEdgeContacts::stable_dt() const {
       const double w2i = k[q][i] * (1.0 / (*sources_[q].m)[i] + inv_partner[q][i]);
       if (w2i > w2 || !(w2i == w2i)) {
         w2 = w2i;
-        const int t = who[q][i];
-        best.limited_by = name() + " springs on " + (t >= 0 ? point_name(t) : sources_[q].blocks->node_name(static_cast<int>(i)));
+        best.limited_by = name() + " spring " + point_name(pair[q][i][0]) + " - " + edge_name(pair[q][i][1]);
       }
     }
   if (!(w2 > 0)) return best;
