@@ -94,7 +94,7 @@ def main():
     if len(sys.argv) < 3:
         print(__doc__)
         return 2
-    png, runs = sys.argv[1], [a.split("=", 1) for a in sys.argv[2:]]
+    png, runs = sys.argv[1], [a.rsplit("=", 1) for a in sys.argv[2:]]
     blocks = any(any(k.endswith(".rot") for k in read(r)[0]) for _, r in runs)
     fig, axes = plt.subplots(1, 3 if blocks else 1, figsize=(15 if blocks else 6, 4.5), squeeze=False)
     ax = axes[0][0]
@@ -106,12 +106,13 @@ def main():
                 if k.endswith(".ux"):
                     axes[0][1].plot(cols["t"], cols[k], lw=0.8, label=f"{k[:-3]} {label}")
                     axes[0][2].plot(cols["t"], cols[k[:-3] + ".rot"], lw=0.8)
-    t_end = max(read(r)[0]["t"][-1] for _, r in runs)
+    t_end = min(read(r)[0]["t"][-1] for _, r in runs)  # the shortest run sets the window
     ax.plot([0, t_end], [x_gate, x_gate + 2 * math.sqrt(G * H) * t_end], "k--",
             label="Ritter: $x_{gate} + 2\\sqrt{gH}\\,t$")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("surge front x (m)")
-    ax.set_ylim(0, None)
+    ax.set_xlim(0, t_end)
+    ax.set_ylim(x_gate - 0.05, None)
     ax.legend(fontsize=8)
     ax.set_title(f"Surge front (column {x_gate:.2f} m x {H:.2f} m)")
     if blocks:
