@@ -261,3 +261,45 @@ TEST(CouplingConservation, SameResultOnOneAndTwoThreads) {
   set_threads(0);
   EXPECT_EQ(x1, x2);
 }
+
+TEST(CouplingConservation, AlignedStackHoldsUnderGravity) {
+  // Three 10 cm one-cell blocks stacked exactly (corners coincide) on a floor wall, under gravity
+  // and local damping. Each interface must carry the blocks above. Measured before the fix (a
+  // block vertex at the corner of the block above kept only that block's side face, whose spring
+  // carries no weight): the upper blocks of case F sank 1-2 cm in 0.4 s, about 2.5 mm here in
+  // 0.1 s. Now 2.7e-5 m in 0.1 s, still creeping at about 0.2 mm/s (a known defect: the springs'
+  // give alone is m g / K_n ~ 1e-7 m), so the bound is the sinking's, not the springs'.
+  const Material rock = test::elastic(2400, 3e9, 0.25);
+  BlockSolver b;
+  for (int k = 0; k < 3; ++k)
+    b.add_block("b" + std::to_string(k), rectangle_mesh(0, 0.1 * k, 0.1, 0.1, 1, 1, MeshPattern::regular), rock);
+  b.finalize();
+  b.set_gravity(0, -9.81);
+  b.set_local_damping(0.8);
+  PointEdgeContacts blocks("blocks", default_contact_law(rock, 0, 0, 25), 0.005);
+  PointEdgeContacts floor("floor", default_contact_law(rock, 0, 0, 25), 0.005);
+  Wall w;
+  w.name = "floor";
+  w.from[0] = -1, w.to[0] = 1;
+  floor.add_wall(w);
+  for (int k = 0; k < 3; ++k) {
+    blocks.add_block_vertices(b, k), blocks.add_block_edges(b, k);
+    floor.add_block_vertices(b, k);
+  }
+  blocks.finalize(), floor.finalize();
+  Scheduler sch;
+  sch.add(&b), sch.add(&blocks), sch.add(&floor);
+  auto settlement = [&] {
+    double sink = 0;
+    for (int n = 0; n < b.num_nodes(); ++n) sink = std::max(sink, b.x0[2 * n + 1] - b.x[2 * n + 1]);
+    return sink;
+  };
+  RunControl rc;
+  rc.t_end = 0.05;
+  sch.run(rc);
+  const double s1 = settlement();
+  sch.run(rc);  // 0.05 s more
+  const double s2 = settlement();
+  std::printf("  stack: settlement %.3g m after 0.05 s, %.3g m after 0.1 s\n", s1, s2);
+  EXPECT_LT(s2, 1e-4);
+}

@@ -203,19 +203,11 @@ void PointEdgeContacts::find_contacts(const StepInfo& s) {
     for (std::size_t g0 = 0; g0 < hits.size();) {
       std::size_t g1 = g0;
       while (g1 < hits.size() && edge_body_[hits[g1].edge] == edge_body_[hits[g0].edge]) ++g1;
-      int deepest = -1;  // the interior hit with the largest d, when the centre is inside the body
-      bool inside = false;
-      for (std::size_t h = g0; h < g1; ++h)
-        if (!hits[h].at_vertex) {
-          inside = inside || hits[h].d <= 0;
-          if (deepest < 0 || hits[h].d > hits[deepest].d) deepest = static_cast<int>(h);
-        }
+      bool inside = false;  // the centre is inside this body: no wedge contacts
+      for (std::size_t h = g0; h < g1; ++h) inside = inside || (!hits[h].at_vertex && hits[h].d <= 0);
       for (std::size_t h = g0; h < g1; ++h) {
         const PointEdgeContact& c = hits[h];
-        if (inside) {
-          if (static_cast<int>(h) == deepest) fresh.push_back(c);
-          continue;
-        }
+        if (inside && c.at_vertex) continue;
         if (c.at_vertex && c.wj == 1) {  // dropped if the edge after the vertex has the point inside
           bool taken = false;
           for (std::size_t q = g0; q < g1; ++q) taken = taken || (!hits[q].at_vertex && hits[q].edge == edge_next_[c.edge]);

@@ -13,8 +13,9 @@
 // - A particle past the end of an edge but within R of its end vertex (the wedge outside a convex
 //   corner) touches the vertex: normal from the vertex to the particle, all the weight on the
 //   vertex. So a particle rolling over a corner keeps one spring whose normal turns smoothly.
-// - A point whose centre is inside a body (d <= 0 on some edge) keeps only the edge of that body
-//   it is least deep behind: a block vertex pressed into a block corner pushes out through one face.
+// - A point whose centre is inside a body (d <= 0 on some edge) keeps every face it is inside of
+//   (no wedge contact). Keeping only the least deep face let a block vertex at the corner of the
+//   block stacked on it be taken by that block's side face, which carries no weight: stacks sank.
 // - History (fn, fs, broken) is keyed by the (point, edge) pair; a new pair whose point touched an
 //   edge chained to the new one the step before, with a normal within 30 degrees of the new one,
 //   takes over that spring: no force jump at a vertex.
