@@ -94,7 +94,8 @@ struct Slide {
   std::unique_ptr<PointEdgeContacts> contacts;
   Scheduler sch;
   std::vector<double> fn, fs, y, overlap;
-  Slide(int nx, double x0, double y0, double vx, double vy, double phi, double gravity, bool drive_x) {
+  Slide(int nx, double x0, double y0, double vx, double vy, double phi, double gravity, bool drive_x,
+        double skin = 0.0025) {
     const double W = 0.2, H = 0.05, r = 0.005;
     // The block is fixed; so heavy and soft that neither its elements nor its node masses set the
     // step (the spring with the particle does), whatever its mesh.
@@ -108,7 +109,7 @@ struct Slide {
     particle->p.v[0] = vx, particle->p.v[1] = vy;
     if (drive_x) particle->prescribe_velocity(0, 0, particle->add_velocity_function(VelocityFunction{VelocityFunction::Kind::constant, vx}));
     ContactLaw law = default_contact_law(water, 0, 0, phi);
-    contacts = std::make_unique<PointEdgeContacts>("p-floor", law, 0.5 * r);
+    contacts = std::make_unique<PointEdgeContacts>("p-floor", law, skin);
     contacts->add_particles(*particle);
     contacts->add_block_edges(blocks, 0);
     contacts->finalize();
@@ -154,6 +155,17 @@ TEST(CouplingContacts, CrossingChainedEdgesEqualsOneEdge) {
   }
 }
 
+TEST(CouplingContacts, SpringHistorySurvivesCandidateRebuilds) {
+  // History lives with the (point, edge) pairs, not in the candidate rows: a skin so small that
+  // the rows are rebuilt nearly every step gives the same forces, bit for bit, as one rebuilt
+  // rarely (the skin only widens the rows; the exact test decides the contacts).
+  Slide rare(8, 0.012, 0.055, 0.5, 0.0, 20.0, 9.81, true, 0.01), often(8, 0.012, 0.055, 0.5, 0.0, 20.0, 9.81, true, 1e-6);
+  rare.run(0.05, 0.5), often.run(0.05, 0.5);
+  EXPECT_GT(often.contacts->candidates().builds(), 20 * rare.contacts->candidates().builds());
+  EXPECT_EQ(rare.fn, often.fn);
+  EXPECT_EQ(rare.fs, often.fs);
+}
+
 TEST(CouplingContacts, VertexHitHasOneSpringAndNoExtraPenetration) {
   // A particle falling at 1 m/s (no gravity) onto the fixed block's top-left corner, exactly above
   // the vertex, and onto the shared node of two chained top edges. Either way one spring takes it:
@@ -180,5 +192,46 @@ TEST(CouplingContacts, VertexHitHasOneSpringAndNoExtraPenetration) {
     EXPECT_GT(over, 5 * 1.0 * dt) << "x " << x;  // the bound above is tight against the overlap
     EXPECT_NEAR(s.particle->p.v[1], 1.0, 0.01) << "x " << x;  // elastic rebound
     EXPECT_NEAR(s.particle->p.v[0], 0.0, 1e-12) << "x " << x;  // straight up: the normal is vertical
+  }
+}
+
+TEST(CouplingContacts, RigidWallAndRemovableGate) {
+  // A particle at 1 m/s against a wall at x = 0 (the material on its right: from (0, 1) to (0, -1)).
+  // Standing, the wall sends it back at 1 m/s (frictionless, elastic), and the impulse on the wall
+  // is the particle's momentum change 2 m v. Removed at t = 0, the gate lets it through.
+  for (double removed : {1e300, 0.0}) {
+    const Material m = test::elastic(1000, 1e8, 0.25);
+    pcmm::ParticleSolver p("p", m, {{0.0052, 0.0, 0.005}}, 0.0, 0.005);
+    p.finalize();
+    p.p.v[0] = -1.0;
+    Wall gate;
+    gate.name = "gate";
+    gate.from[0] = 0, gate.from[1] = 1, gate.to[0] = 0, gate.to[1] = -1;
+    gate.removed_at = removed;
+    PointEdgeContacts c("p-gate", default_contact_law(m), 0.0025);
+    c.add_particles(p);
+    c.add_wall(gate);
+    c.finalize();
+    // The spring sets the step (the particle has no element; the wall is infinitely heavy):
+    // 2 sqrt(m / K_n), named by the pair.
+    const DtEstimate est = c.stable_dt();
+    EXPECT_NEAR(est.dt, 2 * std::sqrt(p.p.mass[0] / c.law().kn), 1e-15);
+    EXPECT_EQ(est.limited_by, "contacts 'p-gate' spring particles 'p' particle 0 - wall 'gate'");
+    Scheduler sch;
+    sch.add(&p), sch.add(&c);
+    double impulse = 0;
+    sch.add_observer([&](const StepInfo& s, const RunResult&) { impulse += c.wall_force("gate")[0] * s.dt; });
+    RunControl rc;
+    rc.t_end = 0.01;
+    rc.safety = 0.1;
+    sch.run(rc);
+    if (removed > 1) {
+      EXPECT_NEAR(p.p.v[0], 1.0, 0.01);  // elastic to the discretisation (about 40 steps of contact)
+      EXPECT_NEAR(impulse, -2 * p.p.mass[0] * 1.0, 0.01 * 2 * p.p.mass[0]);
+    } else {
+      EXPECT_EQ(p.p.v[0], -1.0);
+      EXPECT_LT(p.p.x[0], -0.001);
+      EXPECT_EQ(impulse, 0.0);
+    }
   }
 }
