@@ -44,6 +44,7 @@ def rel_l2(x, q, x_ref, q_ref):
 
 
 def stress_strain(d):
+    """Axial strain and mean axial stress (compression positive) of a finished case B run."""
     m = read_csv(os.path.join(d, "monitors.csv"))
     with open(os.path.join(d, "scene_resolved.json")) as f:
         rect = json.load(f)["blocks"][0]["mesh"]["rectangle"]

@@ -15,6 +15,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+from compare_models import stress_strain  # the axial strain and mean stress of a case B run
+
 STYLE = {"fem": ("k", "-"), "regular": ("tab:blue", "--"), "cross": ("tab:orange", "-."), "random": ("tab:green", ":"),
          "cross_delta_r": ("tab:red", "-."), "random_even": ("tab:olive", "-")}
 
@@ -87,15 +89,10 @@ def wave_bar(rs, ax):
 
 def uniaxial_compression(rs, ax):
     for d, s in rs:
-        m = read_csv(os.path.join(d, "monitors.csv"))
-        with open(os.path.join(d, "scene_resolved.json")) as f:
-            rect = json.load(f)["blocks"][0]["mesh"]["rectangle"]
-        w, h = rect["size"]
-        if rect.get("pattern") == "cross":
-            h = rect["cells"][1] * w / rect["cells"][0] * 3 ** 0.5 / 2
+        strain, stress = stress_strain(d)
         c, ls = style(s)
         v = s.get("values", {})
-        ax[0].plot([-1e3 * u / h for u in m["top.uy"]], [-1e-6 * r / w for r in m["top.ry"]], color=c, ls=ls,
+        ax[0].plot(1e3 * strain, 1e-6 * stress, color=c, ls=ls,
                    label=f"{label(s)}: plateau {v.get('plateau_stress_mpa', float('nan')):.2f} MPa")
     ax[0].set(xlabel="axial strain (1e-3)", ylabel="mean axial stress (MPa)", title="Fig. 13: stress-strain")
     ax[1].axis("off")

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Runs cases A, B and C at level 0 for every model (fem and the PCMM regular, cross and random
-# particle models, and the random packing with the even cover; for case B also the cross-mesh scene with its FEM model and the cross packing at
-# the paper's delta and at delta = R), then draws one figure per case with every model on it, and
-# the table of each PCMM model's difference from the FEM model of its scene (vs_fem.md), in
-# out/models/.
+# Runs cases A, B and C at level 0 for every model: fem, the PCMM regular, cross and random
+# particle models, and the random packing with the even cover; for case B also the cross-mesh
+# scene with its FEM model and the cross packing at the paper's delta and at delta = R. Then draws
+# one figure per case with every model on it, and the table of each PCMM model's difference from
+# the FEM model of its scene (vs_fem.md), in out/models/.
 # Usage: scripts/run-models.sh [threads (default 2)]
 set -euo pipefail
 cd "$(dirname "$0")/.."
