@@ -107,7 +107,11 @@ struct Slide {
     particle->set_gravity(0, -gravity);
     particle->finalize();
     particle->p.v[0] = vx, particle->p.v[1] = vy;
-    if (drive_x) particle->prescribe_velocity(0, 0, particle->add_velocity_function(VelocityFunction{VelocityFunction::Kind::constant, vx}));
+    if (drive_x) {
+      VelocityFunction drive;
+      drive.value = vx;  // constant
+      particle->prescribe_velocity(0, 0, particle->add_velocity_function(drive));
+    }
     ContactLaw law = default_contact_law(water, 0, 0, phi);
     contacts = std::make_unique<PointEdgeContacts>("p-floor", law, skin);
     contacts->add_particles(*particle);

@@ -312,10 +312,7 @@ void BlockSolver::add_energy(EnergyLedger& l) const {
   l.kinetic += kinetic_energy();
   l.strain += strain_energy();
   for (double w : plastic_work_) l.plastic += w;
-  l.damping += works_.damping;
-  l.boundary += works_.boundary;
-  l.contact += works_.contact;
-  l.external_work += works_.external;
+  works_.add_to(l);
 }
 
 ForceBalance BlockSolver::force_balance() const {

@@ -3,9 +3,17 @@
 #include <cmath>
 #include <sstream>
 
+#include "cdem/fem/energy.hpp"
 #include "cdem/fem/parallel.hpp"
 
 namespace cdem {
+
+void MotionSums::add_to(EnergyLedger& l) const {
+  l.damping += damping;
+  l.boundary += boundary;
+  l.contact += contact;
+  l.external_work += external;
+}
 
 MotionSums integrate_points(const PointArrays& p, double t, double dt, double alpha) {
   const double t_half = t + 0.5 * dt;

@@ -130,8 +130,7 @@ std::vector<double> even_cover_weights(const std::vector<double>& xs, const std:
   std::vector<int> start, other;
   std::vector<double> fraction;
   overlaps(xs.data(), keys, start, other, fraction);
-  std::vector<double> w(ne), next(ne);
-  for (int e = 0; e < ne; ++e) w[e] = 1.0 / n[e];
+  std::vector<double> w = clique_weights(n), next(ne);
   for (int pass = 0; pass < passes; ++pass) {
 #pragma omp parallel for schedule(static)
     for (int e = 0; e < ne; ++e) {
@@ -144,9 +143,7 @@ std::vector<double> even_cover_weights(const std::vector<double>& xs, const std:
   return w;
 }
 
-std::vector<double> cover_weights(CoverRule rule, const std::vector<double>& x, const std::vector<Tri>& keys,
-                                  const std::vector<int>& n) {
-  if (rule == CoverRule::even) return even_cover_weights(x, keys, n);
+std::vector<double> clique_weights(const std::vector<int>& n) {
   std::vector<double> w(n.size());
   for (std::size_t e = 0; e < n.size(); ++e) w[e] = 1.0 / n[e];
   return w;

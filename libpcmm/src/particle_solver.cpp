@@ -136,7 +136,7 @@ void ParticleSolver::update_topology(const StepInfo&) {
 }
 
 std::vector<double> ParticleSolver::element_weights() const {
-  return cover_ == CoverRule::even ? even_weight_ : cover_weights(CoverRule::clique, p.x, elems_.keys(), elems_.n());
+  return cover_ == CoverRule::even ? even_weight_ : clique_weights(elems_.n());
 }
 
 void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_keys) {
@@ -408,10 +408,7 @@ void ParticleSolver::add_energy(EnergyLedger& l) const {
   l.kinetic += kinetic_energy();
   l.strain += u;
   l.plastic += plastic_;
-  l.damping += works_.damping;
-  l.boundary += works_.boundary;
-  l.contact += works_.contact;
-  l.external_work += works_.external;
+  works_.add_to(l);
 }
 
 ForceBalance ParticleSolver::force_balance() const {

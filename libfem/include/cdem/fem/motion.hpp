@@ -74,6 +74,8 @@ struct MotionSums {
     external += o.external, damping += o.damping, boundary += o.boundary, contact += o.contact;
     return *this;
   }
+  // Adds these running works to the ledger's damping, boundary, contact and external work.
+  void add_to(EnergyLedger& l) const;
 };
 
 // One step for all points, in parallel, deterministic (chunked sums).

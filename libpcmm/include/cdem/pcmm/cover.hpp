@@ -29,8 +29,7 @@ enum class CoverRule {
 std::vector<double> even_cover_weights(const std::vector<double>& x, const std::vector<std::array<int, 3>>& keys,
                                        const std::vector<int>& n, int passes = 30);
 
-// The weights of a rule: 1/n for clique, even_cover_weights for even.
-std::vector<double> cover_weights(CoverRule rule, const std::vector<double>& x,
-                                  const std::vector<std::array<int, 3>>& keys, const std::vector<int>& n);
+// The paper's weights: 1/N of each element.
+std::vector<double> clique_weights(const std::vector<int>& n);
 
 }  // namespace cdem::pcmm
