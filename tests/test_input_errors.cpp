@@ -651,3 +651,10 @@ TEST(InputErrors, CrossLatticeHeightMustMatchSize) {
   j["blocks"][0]["mesh"]["rectangle"]["size"] = {0.1, 0.2};  // 46 rows of 5 mm: 0.1992 m, within half a spacing
   EXPECT_NO_THROW((void)cdem::parse_scene(j, "good.json"));
 }
+
+// Rule: a particle model's overlap_stiffness (libpcmm particle_overlap.hpp) is >= 0.
+TEST(InputErrors, OverlapStiffnessNegative) {
+  json j = wave_bar();
+  j["models"]["regular"]["overlap_stiffness"] = -1;
+  EXPECT_MESSAGE(scene_error(j), "bad.json", "'models.regular.overlap_stiffness'", ">= 0", "got -1");
+}

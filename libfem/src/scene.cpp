@@ -109,6 +109,8 @@ void parse_particles(Params& m, const Scene& s, ParticleModelSpec& pm) {
   pm.skin = m.number("skin", 0.25 * (2 * rmax + pm.delta), Range::non_negative());
   // The superposition weights (libpcmm cover.hpp): the paper's clique rule, or the even cover.
   pm.even_cover = m.choice("cover", "clique", {"clique", "even"}) == "even";
+  if (m.has("overlap_stiffness")) pm.overlap_stiffness = m.number("overlap_stiffness", Range::non_negative());
+  pm.overlap_onset = m.number("overlap_onset", 0.0, Range::half_open(0, 1));
 }
 
 // A point given as two numbers.

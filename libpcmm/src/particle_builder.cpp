@@ -100,6 +100,8 @@ std::unique_ptr<ParticleSolver> build_particles(const Scene& s, const ParticleMo
   ps->set_gravity(s.gravity[0], s.gravity[1]);
   ps->set_local_damping(s.local_damping);
   ps->set_cover_rule(m.even_cover ? CoverRule::even : CoverRule::clique);
+  const Material& mat = s.materials.at(m.material);
+  ps->set_overlap_springs({m.overlap_stiffness.value_or(mat.model == MaterialModel::water ? mat.K : 0.0), m.overlap_onset});
   ps->finalize();
   return ps;
 }

@@ -257,6 +257,11 @@ DtEstimate ParticleSolver::stable_dt() const {
     if (g >= 0 && (w2 > w2max || !(w2 == w2))) w2max = w2, arg = g;
   DtEstimate best;
   if (arg >= 0) best = {2.0 / std::sqrt(w2max), element_name(group_key_[arg])};
+  if (overlap_.k > 0) {
+    const OverlapOmega o = overlap_omega_max_sq(touching_, p.mass, overlap_.k);
+    if (o.particle >= 0 && 2.0 / std::sqrt(o.omega_sq) < best.dt)
+      best = {2.0 / std::sqrt(o.omega_sq), "overlap springs of " + particle_name(o.particle)};
+  }
   return best;
 }
 
@@ -368,6 +373,10 @@ void ParticleSolver::internal_forces(const StepInfo& s) {
     case MaterialModel::mohr_coulomb: plastic_ += update_groups<MaterialModel::mohr_coulomb>(s.dt); break;
     case MaterialModel::water: plastic_ += update_groups<MaterialModel::water>(s.dt); break;
   }
+}
+
+void ParticleSolver::contact_forces(const StepInfo&) {
+  if (overlap_.k > 0) add_overlap_forces(touching_, p.x, p.radius, overlap_, f_con);
 }
 
 void ParticleSolver::boundary_forces(const StepInfo&) {

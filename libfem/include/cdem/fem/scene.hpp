@@ -84,6 +84,11 @@ struct ParticleModelSpec {
   double delta = 0;  // contact search tolerance (P1)
   double skin = 0;   // candidate lists are built at cutoff + skin
   bool even_cover = false;  // "cover": "even" (libpcmm cover.hpp) instead of the paper's "clique"
+  // Overlap springs between the particles (libpcmm particle_overlap.hpp), N/m per m of thickness;
+  // unset: the material's K for water (G = 0), none otherwise. They act beyond an overlap of
+  // overlap_onset (R_i + R_j).
+  std::optional<double> overlap_stiffness;
+  double overlap_onset = 0;
 };
 
 // A rigid wall of the scene (METHOD.md 10): a segment with the material on the left of from -> to

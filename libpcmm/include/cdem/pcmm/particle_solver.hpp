@@ -12,6 +12,7 @@
 #include "cdem/pcmm/contacts.hpp"
 #include "cdem/pcmm/cover.hpp"
 #include "cdem/pcmm/elements.hpp"
+#include "cdem/pcmm/particle_overlap.hpp"
 #include "cdem/pcmm/particles.hpp"
 
 namespace cdem::pcmm {
@@ -47,6 +48,8 @@ class ParticleSolver final : public Solver {
   // How the superposition weights 1/N are chosen (cover.hpp); the paper's clique rule by default.
   void set_cover_rule(CoverRule c) { cover_ = c; }
   ElementRules& rules() { return rules_; }
+  // Springs on overlapping pairs (particle_overlap.hpp); none by default.
+  void set_overlap_springs(const OverlapSprings& o) { overlap_ = o; }
   // Makes these particles' part of the set's outer edge a viscous boundary (particle_dashpots.hpp).
   void add_viscous(const std::vector<int>& particles);
   // Builds the first contacts and elements and lumps the masses from them (METHOD.md 4, P5):
@@ -60,6 +63,7 @@ class ParticleSolver final : public Solver {
   void update_topology(const StepInfo& s) override;
   void clear_forces() override;
   void internal_forces(const StepInfo& s) override;
+  void contact_forces(const StepInfo& s) override;
   void boundary_forces(const StepInfo& s) override;
   void integrate(const StepInfo& s) override;
   void add_energy(EnergyLedger& e) const override;
@@ -101,6 +105,7 @@ class ParticleSolver final : public Solver {
   std::vector<double> even_weight_;  // the even cover's weights, per element (cover_ == even)
   double gravity_[2] = {0, 0};
   double alpha_ = 0;
+  OverlapSprings overlap_;
   CandidateList cand_;
   ContactLists contacts_, touching_;
   ContactChanges changes_;
