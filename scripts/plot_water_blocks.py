@@ -9,7 +9,8 @@ Usage:
     /usr/bin/python3 scripts/plot_water_blocks.py --snapshots <out.png> <run dir> K1 K2 ...
 
 The second form draws frames K1, K2, ... of a run (read with VTK's XML reader, as ParaView
-reads them): water particles as discs coloured by their mean stress, blocks as triangles.
+reads them): water particles as discs coloured by their pressure (elements and overlap springs),
+blocks as triangles.
 
 Reads <run dir>/water_blocks.csv and scene_resolved.json (the column's width and height).
 """
@@ -65,13 +66,17 @@ def snapshots(png, run, frames):
 
     with open(os.path.join(run, "particles_water.pvd")) as f:
         steps = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', f.read())
+    with open(os.path.join(run, "scene_resolved.json")) as f:
+        walls = json.load(f).get("walls", [])
+    x_max = max([max(w["from"][0], w["to"][0]) for w in walls] or [3.3])
     fig, axes = plt.subplots(len(frames), 1, figsize=(10, 2.6 * len(frames)), squeeze=False)
     for ax, k in zip(axes[:, 0], frames):
         t, name = steps[k]
         pts, arr, _ = read_vtu(os.path.join(run, name))
         discs = [Circle((x, y), r) for (x, y, _), r in zip(pts, arr["radius"])]
         pc = PatchCollection(discs, cmap="viridis", linewidths=0)
-        pc.set_array(-arr["mean_stress"] / 1e3)
+        # The water's pressure: its elements' (-mean stress) plus its overlap springs'.
+        pc.set_array((-arr["mean_stress"] + arr.get("overlap_pressure", 0)) / 1e3)
         ax.add_collection(pc)
         blocks = os.path.join(run, name.replace("particles_water", "blocks"))
         if os.path.exists(blocks):
@@ -79,7 +84,7 @@ def snapshots(png, run, frames):
             ax.add_collection(PatchCollection([Polygon(bp[t, :2]) for t in tris], facecolor="#b07040",
                                               edgecolor="k", linewidths=0.3))
         ax.set_aspect("equal")
-        ax.set_xlim(0, 3.3)
+        ax.set_xlim(0, x_max)
         ax.set_ylim(0, 1.45)
         ax.set_title(f"t = {float(t):.3f} s", fontsize=9)
         fig.colorbar(pc, ax=ax, label="pressure (kPa)", shrink=0.8)

@@ -65,6 +65,22 @@ TEST(ParticleOverlap, PairForceIsLinearAlongTheCentreLine) {
   EXPECT_DOUBLE_EQ(w.omega_sq, 2 * 1e6 * 2 / 2.0);
 }
 
+// The springs' pressure on a square lattice squeezed so that each pair overlaps by eps (R_i + R_j):
+// the closed form of a lattice under pressure p, one contact force p 2R (1 - eps) per cell face,
+// gives p = k eps / (1 - eps) at an interior particle (area (2R (1 - eps))^2).
+TEST(ParticleOverlap, PressureOfASqueezedLattice) {
+  const double R = 0.01, eps = 0.02, a = 2 * R * (1 - eps), k = 1e7;
+  std::vector<double> x, r, area;
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 5; ++i) x.insert(x.end(), {i * a, j * a}), r.push_back(R), area.push_back(a * a);
+  CandidateList cand;
+  cand.build(x, r, 0.0, 0.0);
+  ContactLists touching;
+  build_touching_lists(cand, x, r, 0.0, touching);
+  const auto p = overlap_pressure(touching, x, r, {k, 0}, area);
+  EXPECT_NEAR(p[12], k * eps / (1 - eps), 1e-9 * k);
+}
+
 // A 0.1 m x 0.15 m water column (random packing, R 3-8 mm, delta 5 mm, K 1 MPa) at rest on a fixed
 // base between fixed side walls, 0.3 s under gravity with no damping. Without the springs the
 // water falls through itself: particles whose elements failed P3 have nothing to keep them
@@ -74,10 +90,11 @@ TEST(ParticleOverlap, PairForceIsLinearAlongTheCentreLine) {
 // whole hydrostatic compression, rho g H / K, is 0.15%), and the ledger balances to 1% (the
 // guard's scale; the run makes and deletes elements every step).
 TEST(ParticleOverlap, WaterColumnKeepsItsVolume) {
-  auto run = [](bool springs, double& top, double& overlap, double& balance) {
+  auto run = [](bool springs, double damping, double& top, double& overlap, double& balance) {
     const Material m = water(1e6);
     ParticleSolver s("water", m, random_packing(0, 0, 0.1, 0.15, 0.003, 0.008, 1), 0.005, 0.004);
     s.set_gravity(0, -9.81);
+    s.set_local_damping(damping);
     if (springs) s.set_overlap_springs({m.K, 0});
     double top0 = 0;
     for (int i = 0; i < s.size(); ++i) top0 = std::max(top0, s.p.x0[2 * i + 1]);
@@ -100,10 +117,10 @@ TEST(ParticleOverlap, WaterColumnKeepsItsVolume) {
     balance = sch.ledger().balance_error;
   };
   double top, overlap, balance;
-  run(false, top, overlap, balance);
+  run(false, 0.0, top, overlap, balance);
   RecordProperty("without_springs_max_overlap", std::to_string(overlap));
   EXPECT_GT(overlap, 0.3);
-  run(true, top, overlap, balance);
+  run(true, 0.0, top, overlap, balance);
   RecordProperty("with_springs_top_ratio", std::to_string(top));
   RecordProperty("with_springs_balance", std::to_string(balance));
   EXPECT_LT(overlap, 0.02);

@@ -87,6 +87,10 @@ void write_particle_frame(const std::string& path, const ParticleSolver& ps) {
     for (int c = 0; c < 3; ++c) elems.values[k[c]] += 1;
   f.push_back(Field{"plastic_strain", 1, p.plastic_strain});
   f.push_back(std::move(elems));
+  // The pressure of the overlap springs (particle_overlap.hpp), beside the elements' mean_stress.
+  std::vector<double> area(ps.size());
+  for (int i = 0; i < ps.size(); ++i) area[i] = p.mass[i] / ps.material().rho;
+  f.push_back(Field{"overlap_pressure", 1, overlap_pressure(ps.touching(), p.x, p.radius, ps.overlap_springs(), area)});
   write_vtu_points(path, p.x, f);
 }
 

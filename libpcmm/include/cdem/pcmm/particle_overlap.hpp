@@ -36,6 +36,15 @@ struct OverlapSprings {
 void add_overlap_forces(const ContactLists& touching, const std::vector<double>& x, const std::vector<double>& r,
                         const OverlapSprings& springs, std::vector<double>& f);
 
+// The pressure the springs carry at each particle, the mean normal stress of the contact forces
+// on it (the Love-Weber average, 2D): p_i = sum_j |f_ij| l_ij / (2 A_i), with l_ij = d_ij R_i /
+// (R_i + R_j) the arm to the contact point and A_i = m_i / rho its area. On a square lattice of
+// spacing 2R under pressure p (f = 2 R p per contact, A = 4 R^2) it gives p back. The elements'
+// pressure (the particle stress) and this one add up to the particle's.
+std::vector<double> overlap_pressure(const ContactLists& touching, const std::vector<double>& x,
+                                     const std::vector<double>& r, const OverlapSprings& springs,
+                                     const std::vector<double>& area);
+
 // The springs' largest frequency bound, omega^2 <= 2 k n_i / m_i (Gershgorin over the pairs that
 // touch now: any of them may overlap before the next estimate), and the particle that sets it;
 // {0, -1} without touching pairs.

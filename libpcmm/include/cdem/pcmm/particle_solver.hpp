@@ -50,6 +50,7 @@ class ParticleSolver final : public Solver {
   ElementRules& rules() { return rules_; }
   // Springs on overlapping pairs (particle_overlap.hpp); none by default.
   void set_overlap_springs(const OverlapSprings& o) { overlap_ = o; }
+  const OverlapSprings& overlap_springs() const { return overlap_; }
   // Makes these particles' part of the set's outer edge a viscous boundary (particle_dashpots.hpp).
   void add_viscous(const std::vector<int>& particles);
   // Builds the first contacts and elements and lumps the masses from them (METHOD.md 4, P5):
