@@ -4,7 +4,7 @@ target_include_directories(cdem_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(cdem_case PUBLIC cdem::fem cdem::pcmm cdem::coupling)
 target_compile_definitions(cdem_case PRIVATE CDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-foreach(app cdem_run gravity_column wave_bar uniaxial_compression)
+foreach(app cdem_run gravity_column wave_bar uniaxial_compression contact_burst)
   add_executable(${app} ${app}.cpp)
   target_link_libraries(${app} PRIVATE cdem_case)
 endforeach()

@@ -7,5 +7,5 @@ target_compile_definitions(cdem_tests PRIVATE CDEM_SOURCE_DIR="${PROJECT_SOURCE_
 vtk_module_autoinit(TARGETS cdem_tests MODULES ${VTK_LIBRARIES})
 gtest_discover_tests(cdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # The case tests run the case executables, as a user would, and read their summary.json.
-add_dependencies(cdem_tests cdem_run gravity_column wave_bar uniaxial_compression)
+add_dependencies(cdem_tests cdem_run gravity_column wave_bar uniaxial_compression contact_burst)
 target_compile_definitions(cdem_tests PRIVATE CDEM_APPS_DIR="$<TARGET_FILE_DIR:wave_bar>")

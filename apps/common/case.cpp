@@ -206,6 +206,7 @@ void CaseRun::run() {
         {"boundary", l.boundary},
         {"contact", l.contact},
         {"external_work", l.external_work},
+        {"explosive", l.explosive},
         {"balance_error", l.balance_error}}},
       {"errors", nlohmann::json::object()},
       {"values", nlohmann::json::object()},

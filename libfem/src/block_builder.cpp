@@ -61,6 +61,8 @@ void apply_boundaries(const Scene& s, PointDofs& dofs, const std::function<bool(
 }
 
 void build_blocks(const Scene& s, int level, BlockSolver& b) {
+  if (!s.charges.empty())
+    throw InputError(s.file + ": the scene's charges need a particle model (--model): blocks carry no explosive");
   for (const auto& bs : s.blocks) b.add_block(bs.name, build_mesh(bs.mesh, level, s.file), s.materials.at(bs.material));
   b.dofs.resize(b.num_nodes());
   apply_boundaries(

@@ -55,6 +55,9 @@ std::array<double, 2> update_element_range(int begin, int end, const std::array<
 
 int BlockSolver::add_block(const std::string& name, const TriMesh& mesh, const Material& material) {
   if (finalized_) throw std::logic_error("BlockSolver::add_block after finalize");
+  if (material.model == MaterialModel::jwl)
+    throw InputError("block '" + name + "': the explosive material '" + material.name +
+                     "' needs a particle charge (charge.hpp); blocks have no JWL state");
   Block b;
   b.name = name;
   b.material = material;
@@ -230,6 +233,7 @@ void BlockSolver::update_elements(const StepInfo& s) {
       case MaterialModel::elastic: run.template operator()<MaterialModel::elastic>(); break;
       case MaterialModel::mohr_coulomb: run.template operator()<MaterialModel::mohr_coulomb>(); break;
       case MaterialModel::water: run.template operator()<MaterialModel::water>(); break;
+      case MaterialModel::jwl: break;  // add_block rejects it: explosive lives in a particle charge
     }
     plastic_work_[&b - blocks_.data()] += r[0];
     if (r[1] > 0) {

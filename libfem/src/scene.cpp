@@ -14,9 +14,21 @@ const std::vector<std::string>& point_quantities() {
 Material parse_material(Params& p, const std::string& name) {
   Material m;
   m.name = name;
-  const std::string model = p.choice("model", "elastic", {"elastic", "mohr_coulomb", "water"});
+  const std::string model = p.choice("model", "elastic", {"elastic", "mohr_coulomb", "water", "jwl"});
   m.rho = p.number("rho", Range::positive());
-  if (model == "water") {
+  if (model == "jwl") {
+    // METHOD.md 7 (P25); rho is the explosive's initial density rho0. K and G stay 0: the
+    // products' stiffness is their current sound speed (jwl.hpp).
+    m.model = MaterialModel::jwl;
+    JwlParams& j = m.jwl;
+    j.A = p.number("A", Range::non_negative());
+    j.B = p.number("B", Range::non_negative());
+    j.R1 = p.number("R1", Range::positive());
+    j.R2 = p.number("R2", Range::positive());
+    j.w = p.number("w", Range::open(0.0, 1.0));
+    j.E0 = p.number("E0", Range::positive());
+    j.D = p.number("D", Range::positive());
+  } else if (model == "water") {
     m.model = MaterialModel::water;
     m.K = p.number("K", Range::positive());
     m.G = 0;
@@ -184,6 +196,41 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
     }
     models->finish();
   }
+  for (const auto& [name, pm] : s.models)
+    if (s.materials.at(pm.material).model == MaterialModel::jwl)
+      throw InputError(file + ": key 'models." + name + ".material' names the explosive '" + pm.material +
+                       "'; explosive goes in a charge ('charges')");
+
+  for (Params c : root.objects("charges")) {
+    ChargeSpec cs;
+    cs.body = c.text("body");
+    bool found = false;
+    for (const auto& b : s.blocks) found = found || b.name == cs.body;
+    if (!found) c.fail("body", "names no block of the scene: '" + cs.body + "'");
+    cs.material = c.text("material");
+    const auto mat = s.materials.find(cs.material);
+    if (mat == s.materials.end()) c.fail("material", "names no material of the scene: '" + cs.material + "'");
+    if (mat->second.model != MaterialModel::jwl) c.fail("material", "must be a jwl material: '" + cs.material + "'");
+    if (auto d = c.optional_object("disc")) {
+      const auto ctr = d->numbers("centre", 2);
+      cs.centre[0] = ctr[0], cs.centre[1] = ctr[1];
+      cs.radius = d->number("radius", Range::positive());
+      d->finish();
+    } else {
+      if (!c.has("box")) c.fail("disc", "is required: a charge needs a 'disc' or a 'box'");
+      cs.disc = false;
+      const auto b = c.numbers("box", 4);
+      for (int k = 0; k < 4; ++k) cs.box[k] = b[k];
+      cs.centre[0] = 0.5 * (b[0] + b[2]), cs.centre[1] = 0.5 * (b[1] + b[3]);
+    }
+    const auto det = c.numbers("detonation", {cs.centre[0], cs.centre[1]});
+    if (det.size() != 2) c.fail("detonation", "must hold 2 numbers");
+    cs.detonation[0] = det[0], cs.detonation[1] = det[1];
+    cs.time = c.number("time", 0.0, Range::non_negative());
+    cs.burn_cells = c.number("burn_cells", 3.0, Range::positive());
+    c.finish();
+    s.charges.push_back(cs);
+  }
 
   for (Params b : root.objects("boundaries")) {
     BoundarySpec bc;
@@ -273,6 +320,10 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
   }
   root.finish();
   if (s.blocks.empty()) throw InputError(file + ": the scene has no blocks");
+  for (const auto& b : s.blocks)
+    if (s.materials.at(b.material).model == MaterialModel::jwl)
+      throw InputError(file + ": block '" + b.name + "' is made of the explosive '" + b.material +
+                       "'; explosive goes in a particle model's charge ('charges')");
   return s;
 }
 

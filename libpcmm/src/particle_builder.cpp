@@ -89,6 +89,29 @@ ParticleModelSpec refine(const Scene& s, const ParticleModelSpec& model, int lev
   return m;
 }
 
+void add_charge(const Scene& s, const std::string& body, ParticleSolver& ps) {
+  const ChargeSpec* spec = nullptr;
+  for (std::size_t k = 0; k < s.charges.size(); ++k) {
+    if (s.charges[k].body != body) continue;
+    if (spec) throw InputError(s.file + ": key 'charges[" + std::to_string(k) + "]' is a second charge in '" + body +
+                               "'; a particle set holds one");
+    spec = &s.charges[k];
+  }
+  if (!spec) return;
+  const ChargeSpec& c = *spec;
+  std::vector<char> in(ps.size(), 0);
+  int count = 0;
+  for (int i = 0; i < ps.size(); ++i) {
+    const double x = ps.p.x0[2 * i], y = ps.p.x0[2 * i + 1];
+    const bool inside = c.disc ? std::hypot(x - c.centre[0], y - c.centre[1]) <= c.radius * (1 + 1e-9)
+                               : x >= c.box[0] && x <= c.box[2] && y >= c.box[1] && y <= c.box[3];
+    count += in[i] = inside;
+  }
+  if (count == 0) throw InputError(s.file + ": the charge in '" + body + "' holds no particle");
+  ps.set_charge(std::make_unique<Charge>(s.materials.at(c.material), std::move(in), ps.p, c.detonation, c.time,
+                                         c.burn_cells));
+}
+
 std::unique_ptr<ParticleSolver> build_particles(const Scene& s, const ParticleModelSpec& level0, int level) {
   const ParticleModelSpec m = refine(s, level0, level);
   auto ps = std::make_unique<ParticleSolver>(m.body, s.materials.at(m.material), build_packing(m.packing, s.file),
@@ -96,10 +119,8 @@ std::unique_ptr<ParticleSolver> build_particles(const Scene& s, const ParticleMo
   apply_boundaries(
       s, ps->dofs, [&](const BoundarySpec& bc) { return bc.where.block == m.body; },
       [&](const Selection& w) { return select_particles(*ps, w); }, "particle", [&](int i) { return ps->particle_name(i); },
-      [&](int i, const std::vector<int>&) {
-        throw InputError(s.file + ": key 'boundaries[" + std::to_string(i) +
-                         "]': viscous boundaries on particles are not there yet");
-      });
+      [&](int, const std::vector<int>& particles) { ps->add_viscous(particles); });
+  add_charge(s, m.body, *ps);
   ps->set_gravity(s.gravity[0], s.gravity[1]);
   ps->set_local_damping(s.local_damping);
   ps->finalize();

@@ -87,6 +87,11 @@ void write_particle_frame(const std::string& path, const ParticleSolver& ps) {
     for (int c = 0; c < 3; ++c) elems.values[k[c]] += 1;
   f.push_back(Field{"plastic_strain", 1, p.plastic_strain});
   f.push_back(std::move(elems));
+  if (const Charge* c = ps.charge()) {
+    f.push_back(Field{"burn_fraction", 1, c->burn()});
+    f.push_back(Field{"gas_pressure", 1, c->pressure()});
+    f.push_back(Field{"relative_volume", 1, c->relative_volume()});
+  }
   write_vtu_points(path, p.x, f);
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 #include "cdem/fem/constitutive.hpp"
 #include "cdem/fem/cst_kernel.hpp"
@@ -10,6 +11,7 @@
 #include "cdem/fem/errors.hpp"
 #include "cdem/fem/incidence.hpp"
 #include "cdem/fem/parallel.hpp"
+#include "cdem/pcmm/particle_dashpots.hpp"
 
 namespace cdem::pcmm {
 
@@ -23,15 +25,17 @@ Stress particle_mean(const ParticleSet& p, const int t[3]) {
 }
 
 // Element update (METHOD.md 5) of PCMM: the old stress is the mean of the three particles'
-// stresses (P11); the corner forces are divided by N (P14). Returns {plastic work, 0}.
+// stresses (P11); the corner forces are divided by N (P14). Elements flagged in `skip` (a charge's
+// explosive elements, charge.hpp) are left to their own update. Returns {plastic work, 0}.
 template <MaterialModel M>
 std::array<double, 2> update_pcmm_elements(const ElementSystem& es, const ParticleSet& p, const Material& mat,
-                                           double dt, bool element_memory, std::array<double, 6>* force,
+                                           double dt, bool element_memory, const char* skip, std::array<double, 6>* force,
                                            Stress* stress, std::array<double, 3>* deps, double* dgamma) {
   const auto& keys = es.keys();
   const auto& n = es.n();
   return chunked_reduce<2>(es.size(), [&](int b, int e, std::array<double, 2>& acc) {
     for (int k = b; k < e; ++k) {
+      if (skip && skip[k]) continue;
       const int t[3] = {keys[k][0], keys[k][1], keys[k][2]};
       double xe[6], ve[6];
       gather_corners(p.x.data(), t, xe);
@@ -68,7 +72,6 @@ ParticleSolver::ParticleSolver(std::string name, const Material& material, const
 void ParticleSolver::finalize() {
   const int n = size();
   for (auto* a : {&f_int, &f_ext, &f_con, &f_bnd, &reaction_f}) a->assign(2 * n, 0.0);
-  no_dashpot_.assign(n, -1);
   update_topology(StepInfo{});
   // Masses from the initial element system (P5), never changed afterwards.
   std::fill(p.mass.begin(), p.mass.end(), 0.0);
@@ -77,20 +80,35 @@ void ParticleSolver::finalize() {
     const int t[3] = {keys[e][0], keys[e][1], keys[e][2]};
     double xe[6];
     gather_corners(p.x.data(), t, xe);
-    const double m3 = mat_.rho * 0.5 * cst_gradients(xe).twice_area / (3.0 * elems_.n()[e]);
+    const double rho = charge_ && charge_->explosive(e) ? charge_->rho0() : mat_.rho;
+    const double m3 = rho * 0.5 * cst_gradients(xe).twice_area / (3.0 * elems_.n()[e]);
     for (int c = 0; c < 3; ++c) p.mass[t[c]] += m3;
   }
   for (int i = 0; i < n; ++i)
     if (!(p.mass[i] > 0)) p.mass[i] = mat_.rho * std::numbers::pi * p.radius[i] * p.radius[i];
+  if (charge_) charge_->set_initial_volumes(elems_, p);
+  // Viscous boundaries from the first element system's outer edge.
+  if (viscous_.empty()) viscous_.assign(n, 0);
+  dashpots_ = particle_dashpots(p, elems_, viscous_, mat_);
+  dashpot_of_.assign(n, -1);
+  for (std::size_t k = 0; k < dashpots_.size(); ++k) dashpot_of_[dashpots_[k].node] = static_cast<int>(k);
   finalized_ = true;
 }
 
+void ParticleSolver::add_viscous(const std::vector<int>& particles) {
+  viscous_.resize(size(), 0);
+  for (int i : particles) viscous_[i] = 1;
+}
+
 void ParticleSolver::update_topology(const StepInfo&) {
+  if (charge_) charge_->settle(elems_, p, inc_start_, inc_);  // before elements die (charge.hpp)
   if (cand_.builds() == 0 || cand_.needs_rebuild(p.x)) cand_.build(p.x, p.radius, delta_, skin_);
   build_touching_lists(cand_, p.x, p.radius, delta_, touching_);
   build_contact_lists(cand_, p.x, p.radius, delta_, contacts_);
-  if (elems_.update(p.x, p.radius, contacts_, touching_, rules_, full_) || inc_start_.empty())
+  if (elems_.update(p.x, p.radius, contacts_, touching_, rules_, full_) || inc_start_.empty()) {
     rebuild_incidence(elems_.previous_keys());
+    if (charge_) charge_->classify(elems_);
+  }
 }
 
 void ParticleSolver::rebuild_incidence(const std::vector<ElementSystem::Key>& old_keys) {
@@ -124,7 +142,8 @@ DtEstimate ParticleSolver::stable_dt() const {
     const int t[3] = {keys[e][0], keys[e][1], keys[e][2]};
     double xe[6];
     gather_corners(p.x.data(), t, xe);
-    const double w2 = cst_omega_max_sq(xe, mat_);
+    if (charge_ && charge_->inert(e)) continue;
+    const double w2 = charge_ && charge_->explosive(e) ? charge_->omega_max_sq(t, xe) : cst_omega_max_sq(xe, mat_);
     if (w2 > w2max || !(w2 == w2)) w2max = w2, arg = e;
   }
   if (arg >= 0) best = {2.0 / std::sqrt(w2max), element_name(arg)};
@@ -139,14 +158,19 @@ void ParticleSolver::clear_forces() {
 void ParticleSolver::internal_forces(const StepInfo& s) {
   std::array<double, 2> r{};
   const auto run = [&]<MaterialModel M>() {
-    r = update_pcmm_elements<M>(elems_, p, mat_, s.dt, memory_ == StressMemory::elements, elem_force_.data(),
+    r = update_pcmm_elements<M>(elems_, p, mat_, s.dt, memory_ == StressMemory::elements,
+                                charge_ ? charge_->explosive_flags() : nullptr, elem_force_.data(),
                                 elem_stress_.data(), elem_deps_.data(), elem_dgamma_.data());
   };
   switch (mat_.model) {
     case MaterialModel::elastic: run.template operator()<MaterialModel::elastic>(); break;
     case MaterialModel::mohr_coulomb: run.template operator()<MaterialModel::mohr_coulomb>(); break;
     case MaterialModel::water: run.template operator()<MaterialModel::water>(); break;
+    case MaterialModel::jwl: throw std::logic_error("a particle set's material cannot be jwl (use a charge)");
   }
+  if (charge_)
+    charge_->update(elems_, p, inc_start_, inc_, s.t, s.dt, elem_force_.data(), elem_stress_.data(), elem_deps_.data(),
+                    elem_dgamma_.data());
   plastic_ += r[0];
   // Gather onto the particles, each in element order: forces (already divided by N), and the
   // particle stress and strain as the means over the particle's elements (P15, P16). A particle
@@ -193,7 +217,7 @@ void ParticleSolver::boundary_forces(const StepInfo&) {
 void ParticleSolver::integrate(const StepInfo& s) {
   const PointArrays a{size(),        p.mass.data(),       p.x.data(),        p.v.data(),     f_int.data(),
                       f_ext.data(),  f_con.data(),        f_bnd.data(),      reaction_f.data(),
-                      &dofs,         nullptr,             no_dashpot_.data()};
+                      &dofs,         dashpots_.data(),    dashpot_of_.data()};
   const MotionSums sums = integrate_points(a, s.t, s.dt, alpha_);
   if (sums.bad_point >= 0) throw InstabilityError(non_finite_message(a, s, particle_name(sums.bad_point), sums.bad_point));
   works_ += sums;
@@ -214,7 +238,12 @@ std::array<double, 2> ParticleSolver::momentum() const {
 void ParticleSolver::add_energy(EnergyLedger& l) const {
   // Strain energy lives on particles, as every other field: each holds the volume m_p / rho.
   double u = 0;
-  for (int i = 0; i < size(); ++i) u += p.mass[i] / mat_.rho * strain_energy_density(p.stress[i], mat_);
+  for (int i = 0; i < size(); ++i)
+    if (!charge_ || !charge_->particle(i)) u += p.mass[i] / mat_.rho * strain_energy_density(p.stress[i], mat_);
+  if (charge_) {
+    u += charge_strain_energy();
+    l.explosive += charge_->work(elems_, p);
+  }
   l.kinetic += kinetic_energy();
   l.strain += u;
   l.plastic += plastic_;
@@ -237,6 +266,25 @@ ForceBalance ParticleSolver::force_balance() const {
   }
   fb.mean_applied = size() > 0 ? sum / size() : 0;
   return fb;
+}
+
+double ParticleSolver::charge_strain_energy() const {
+  // A charge particle's stress mixes gas and rock elements: its rock strain energy is taken from
+  // its rock elements themselves, each giving S_e / (3 N_e) of its energy density.
+  double u = 0;
+  const auto& keys = elems_.keys();
+  for (int i = 0; i < size(); ++i) {
+    if (!charge_->particle(i)) continue;
+    for (int k = inc_start_[i]; k < inc_start_[i + 1]; ++k) {
+      const int e = inc_[k] / 3;
+      if (charge_->explosive(e) || charge_->inert(e)) continue;
+      const int t[3] = {keys[e][0], keys[e][1], keys[e][2]};
+      double xe[6];
+      gather_corners(p.x.data(), t, xe);
+      u += 0.5 * cst_gradients(xe).twice_area / (3.0 * elems_.n()[e]) * strain_energy_density(elem_stress_[e], mat_);
+    }
+  }
+  return u;
 }
 
 std::string ParticleSolver::element_name(int e) const {

@@ -5,7 +5,7 @@
 // the central difference scheme changes kinetic energy by exactly that work. Strain energy is
 // computed from the current stresses; plastic dissipation is accumulated per element and return
 // as S * sigma : C^-1 (trial - returned), never negative. The balance
-//   kinetic + strain + plastic + damping + boundary + contact - external_work - initial
+//   kinetic + strain + plastic + damping + boundary + contact - external_work - explosive - initial
 // therefore measures the mismatch between the nodal-force work and the energy stored or
 // dissipated: the integration error of the whole step. A run that creates energy (an unstable
 // step) shows it here, and the scheduler's energy guard stops it.
@@ -21,6 +21,9 @@ struct EnergyLedger {
   double boundary = 0;       // absorbed by viscous (non-reflecting) boundaries
   double contact = 0;        // stored or dissipated in contact springs (later solvers)
   double external_work = 0;  // by gravity, prescribed velocities and applied loads
+  // Done by detonation products on the particles (charge.hpp): the chemical energy released
+  // minus what remains in the gas, i.e. the products' initial internal energy minus the current.
+  double explosive = 0;
   double balance_error = 0;  // |balance| / scale, see above
 };
 

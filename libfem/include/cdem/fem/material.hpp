@@ -15,6 +15,15 @@ enum class MaterialModel : std::uint8_t {
   elastic,       // linear isotropic (K, G)
   mohr_coulomb,  // elastic-perfectly plastic, Mohr-Coulomb shear with a tension cutoff (METHOD.md 6)
   water,         // G = 0, bulk modulus K, no tension beyond T (default 0)
+  jwl,           // detonation products, JWL equation of state with a programmed burn (METHOD.md 7, P25)
+};
+
+// The JWL equation of state (P25) and the detonation that starts it (jwl.hpp). Pressures in Pa,
+// E0 per unit initial volume (J/m^3), D in m/s.
+struct JwlParams {
+  double A = 0, B = 0, R1 = 0, R2 = 0, w = 0;  // P25
+  double E0 = 0;  // initial internal energy per unit initial volume
+  double D = 0;   // detonation speed of the programmed burn
 };
 
 // Plastic state of an element after its return (METHOD.md 6).
@@ -38,6 +47,7 @@ struct Material {
   double T = 0;          // tensile strength, Pa
   double phi_deg = 0;    // friction angle
   double psi_deg = 0;    // dilation angle (default 0: the paper gives none)
+  JwlParams jwl;         // model jwl only; rho is then the explosive's initial density rho0
   // Derived once by finalize(): trigonometry of phi and psi.
   double sin_phi = 0, cos_phi = 1, sin_psi = 0;
 

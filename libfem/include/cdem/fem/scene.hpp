@@ -85,6 +85,20 @@ struct ParticleModelSpec {
   double skin = 0;   // candidate lists are built at cutoff + skin
 };
 
+// An explosive charge in a particle model (METHOD.md 7, CASES.md E): the particles of body `body`
+// whose centre lies in a disc (or a box) carry the JWL material, detonated by a programmed burn
+// from `detonation` at the material's D, starting at `time`. The burn fraction of a particle rises
+// from 0 to 1 over `burn_cells` particle diameters behind the front.
+struct ChargeSpec {
+  std::string body, material;
+  bool disc = true;
+  double centre[2] = {0, 0}, radius = 0;  // disc
+  double box[4] = {0, 0, 0, 0};           // box
+  double detonation[2] = {0, 0};          // default: the disc's centre (the box's)
+  double time = 0;
+  double burn_cells = 3;
+};
+
 struct Scene {
   std::string name, file;
   std::map<std::string, Material> materials;
@@ -98,6 +112,7 @@ struct Scene {
   std::vector<ReactionMonitorSpec> reactions;
   ProfileSpec profile;
   std::map<std::string, ParticleModelSpec> models;  // by model name
+  std::vector<ChargeSpec> charges;
   int monitor_samples = 2000;  // rows of monitors.csv over the run, at most
   int frames = 20;             // VTK frames over the run
   nlohmann::json resolved;     // every value used, defaults included

@@ -20,7 +20,11 @@ std::vector<Disc> build_packing(const PackingSpec& p, const std::string& scene_f
 // gaps become 2 (count - 1)). A random packing keeps its box and seed. A file cannot be refined.
 ParticleModelSpec refine(const Scene& s, const ParticleModelSpec& model, int level);
 
-// The particle set of `model` at `level`, with the boundaries that name its body.
+// The scene's charge in `body` (ChargeSpec), if any, on the particles whose centre lies in its
+// region. A second charge in the same body, or one that holds no particle, is an InputError.
+void add_charge(const Scene& s, const std::string& body, ParticleSolver& ps);
+
+// The particle set of `model` at `level`, with the boundaries and the charge that name its body.
 std::unique_ptr<ParticleSolver> build_particles(const Scene& s, const ParticleModelSpec& model, int level);
 
 // The particles a selection names. A particle is on a side of the set when its centre lies within

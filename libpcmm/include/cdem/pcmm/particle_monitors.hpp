@@ -30,7 +30,8 @@ class ParticleMonitors final : public Monitors {
 };
 
 // One VTK frame of a particle set: points with displacement, velocity, radius, mass, sxx, syy,
-// sxy, szz, mean_stress, plastic_strain and elements (the number of elements holding the particle).
+// sxy, szz, mean_stress, plastic_strain and elements (the number of elements holding the particle);
+// with a charge also burn_fraction, gas_pressure and relative_volume (0 outside the charge).
 void write_particle_frame(const std::string& path, const ParticleSolver& p);
 
 }  // namespace cdem::pcmm

@@ -3,12 +3,14 @@
 // lists are refreshed, elements are deleted and created from them, and the elements' deformation
 // forces (the same constant-strain-triangle kernel and materials as the blocks, divided by N)
 // are gathered onto the particles, which then move by the shared central difference update.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "cdem/fem/material.hpp"
 #include "cdem/fem/motion.hpp"
 #include "cdem/fem/solver.hpp"
+#include "cdem/pcmm/charge.hpp"
 #include "cdem/pcmm/contacts.hpp"
 #include "cdem/pcmm/elements.hpp"
 #include "cdem/pcmm/particles.hpp"
@@ -43,6 +45,10 @@ class ParticleSolver final : public Solver {
   void set_full_rebuild(bool full) { full_ = full; }
   void set_stress_memory(StressMemory m) { memory_ = m; }
   ElementRules& rules() { return rules_; }
+  // An explosive charge among the particles (charge.hpp).
+  void set_charge(std::unique_ptr<Charge> c) { charge_ = std::move(c); }
+  // Makes these particles' part of the set's outer edge a viscous boundary (particle_dashpots.hpp).
+  void add_viscous(const std::vector<int>& particles);
   // Builds the first contacts and elements and lumps the masses from them (METHOD.md 4, P5):
   // m_p = sum over the elements holding p of rho S_e / (3 N_e); a particle in no element gets
   // rho pi R^2. Masses never change afterwards.
@@ -71,6 +77,8 @@ class ParticleSolver final : public Solver {
   double kinetic_energy() const;
   std::array<double, 2> momentum() const;
   const std::vector<Stress>& element_stress() const { return elem_stress_; }
+  const Charge* charge() const { return charge_.get(); }
+  const std::vector<Dashpot>& dashpots() const { return dashpots_; }
 
   // --- state ---
   ParticleSet p;
@@ -79,6 +87,7 @@ class ParticleSolver final : public Solver {
 
  private:
   void rebuild_incidence(const std::vector<ElementSystem::Key>& old_keys);
+  double charge_strain_energy() const;
   std::string name_;
   Material mat_;
   double delta_, skin_;
@@ -97,7 +106,10 @@ class ParticleSolver final : public Solver {
   std::vector<double> elem_dgamma_;
   // Particle -> (3 e + corner) incidences, in element order, for the gather.
   std::vector<int> inc_start_, inc_;
-  std::vector<int> no_dashpot_;  // particles carry no viscous boundary yet: all -1
+  std::unique_ptr<Charge> charge_;
+  std::vector<char> viscous_;       // per particle: on a viscous boundary (set-up)
+  std::vector<Dashpot> dashpots_;
+  std::vector<int> dashpot_of_;     // per particle: index into dashpots_, or -1
   MotionSums works_;  // accumulated works of the motion update
   double plastic_ = 0;
 };
