@@ -10,6 +10,7 @@
 #include "cdem/fem/scene.hpp"
 #include "cdem/fem/scheduler.hpp"
 #include "cdem/pcmm/particle_builder.hpp"
+#include "test_support.hpp"
 
 using namespace cdem;
 
@@ -29,20 +30,12 @@ nlohmann::json tnt_json(double D) {
 // A block of nx x ny particles (radius r, lattice spacing 2r, delta r) of `rock`, with a charge.
 nlohmann::json particle_scene(int nx, int ny, double r, const nlohmann::json& rock, const nlohmann::json& charge,
                               double D, double t_end) {
-  const double Lx = 2 * r * (nx - 1), Ly = 2 * r * (ny - 1);
+  nlohmann::json j = test::particle_lattice_scene(nx, ny, r, {{"rock", rock}, {"tnt", tnt_json(D)}}, t_end);
   nlohmann::json c = charge;
   c["body"] = "b", c["material"] = "tnt";
-  return {{"name", "charge"},
-          {"materials", {{"rock", rock}, {"tnt", tnt_json(D)}}},
-          {"blocks",
-           {{{"name", "b"}, {"material", "rock"},
-             {"mesh", {{"rectangle", {{"origin", {0, 0}}, {"size", {Lx, Ly}}, {"cells", {nx - 1, ny - 1}}}}}}}}},
-          {"models",
-           {{"regular",
-             {{"body", "b"}, {"delta", r},
-              {"packing", {{"type", "regular"}, {"radius", r}, {"first", {0, 0}}, {"count", {nx, ny}}}}}}}},
-          {"charges", {c}},
-          {"time", {{"t_end", t_end}, {"dt_every", 1}}}};
+  j["charges"] = {c};
+  j["time"]["dt_every"] = 1;
+  return j;
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // Small builders shared by the tests.
 #include <cmath>
 
+#include <nlohmann/json.hpp>
+
 #include "cdem/fem/block_solver.hpp"
 
 namespace cdem::test {
@@ -30,6 +32,22 @@ inline TriMesh perturbed_mesh(double Lx, double Ly, int nx, int ny, double amoun
     m.xy[2 * n + 1] += amount * hy * std::cos(78.233 * n);
   }
   return m;
+}
+
+// A scene of one body `b` of material "rock" (from `materials`), modelled by the particle model
+// "regular": nx x ny particles of radius r on a lattice of spacing 2r from the origin, delta r.
+inline nlohmann::json particle_lattice_scene(int nx, int ny, double r, const nlohmann::json& materials, double t_end) {
+  const double Lx = 2 * r * (nx - 1), Ly = 2 * r * (ny - 1);
+  return {{"name", "lattice"},
+          {"materials", materials},
+          {"blocks",
+           {{{"name", "b"}, {"material", "rock"},
+             {"mesh", {{"rectangle", {{"origin", {0, 0}}, {"size", {Lx, Ly}}, {"cells", {nx - 1, ny - 1}}}}}}}}},
+          {"models",
+           {{"regular",
+             {{"body", "b"}, {"delta", r},
+              {"packing", {{"type", "regular"}, {"radius", r}, {"first", {0, 0}}, {"count", {nx, ny}}}}}}}},
+          {"time", {{"t_end", t_end}}}};
 }
 
 }  // namespace cdem::test

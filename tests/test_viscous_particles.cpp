@@ -9,6 +9,7 @@
 #include "cdem/fem/scene.hpp"
 #include "cdem/fem/scheduler.hpp"
 #include "cdem/pcmm/particle_builder.hpp"
+#include "test_support.hpp"
 
 using namespace cdem;
 
@@ -17,18 +18,10 @@ namespace {
 // A regular lattice of nx x ny particles of radius r (spacing 2r, delta r) of elastic rock
 // (rho 2500, E 20 GPa, nu 0.25: c_p 3098 m/s, c_s 1789 m/s), with `boundaries`.
 nlohmann::json lattice_scene(int nx, int ny, double r, const nlohmann::json& boundaries, double t_end) {
-  const double Lx = 2 * r * (nx - 1), Ly = 2 * r * (ny - 1);
-  return {{"name", "viscous"},
-          {"materials", {{"rock", {{"model", "elastic"}, {"rho", 2500}, {"E", 20e9}, {"nu", 0.25}}}}},
-          {"blocks",
-           {{{"name", "b"}, {"material", "rock"},
-             {"mesh", {{"rectangle", {{"origin", {0, 0}}, {"size", {Lx, Ly}}, {"cells", {nx - 1, ny - 1}}}}}}}}},
-          {"models",
-           {{"regular",
-             {{"body", "b"}, {"delta", r},
-              {"packing", {{"type", "regular"}, {"radius", r}, {"first", {0, 0}}, {"count", {nx, ny}}}}}}}},
-          {"boundaries", boundaries},
-          {"time", {{"t_end", t_end}}}};
+  nlohmann::json j = test::particle_lattice_scene(
+      nx, ny, r, {{"rock", {{"model", "elastic"}, {"rho", 2500}, {"E", 20e9}, {"nu", 0.25}}}}, t_end);
+  j["boundaries"] = boundaries;
+  return j;
 }
 
 nlohmann::json pulse(double amplitude, double duration) {
