@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cdem/fem/energy.hpp"
+#include "cdem/fem/errors.hpp"
 #include "cdem/fem/jwl.hpp"
 #include "cdem/fem/scene.hpp"
 #include "cdem/fem/scheduler.hpp"
@@ -186,4 +187,39 @@ TEST(ChargeEnergy, ReleasedEqualsWorkOnTheRockPlusWhatRemainsInTheGas) {
               "balance %.3g\n", c.released(), work, gas, moved, 100 * (moved - work) / work, l.balance_error);
   EXPECT_NEAR(moved, work, 0.01 * work);
   EXPECT_LT(l.balance_error, 0.01);
+}
+
+// Bad charge input is an InputError naming the file and the key or the body.
+TEST(ChargeInput, ErrorsNameTheKey) {
+  const nlohmann::json rock = {{"model", "elastic"}, {"rho", 2500}, {"E", 20e9}, {"nu", 0.25}};
+  auto message = [](const nlohmann::json& j) {
+    try {
+      const Scene s = parse_scene(j, "bad.json");
+      pcmm::build_particles(s, s.models.at("regular"), 0);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  nlohmann::json j = particle_scene(5, 5, 0.01, rock, {{"disc", {{"centre", {0.04, 0.04}}, {"radius", 0.01}}}}, 6930, 1e-5);
+  j["charges"][0]["material"] = "rock";
+  EXPECT_NE(message(j).find("key 'charges[0].material' must be a jwl material"), std::string::npos) << message(j);
+  j = particle_scene(5, 5, 0.01, rock, {{"disc", {{"centre", {1, 1}}, {"radius", 0.01}}}}, 6930, 1e-5);
+  EXPECT_NE(message(j).find("bad.json: the charge in 'b' holds no particle"), std::string::npos) << message(j);
+  j = particle_scene(5, 5, 0.01, rock, {{"disc", {{"centre", {0.04, 0.04}}, {"radius", 0.01}}}}, 6930, 1e-5);
+  j["blocks"][0]["material"] = "tnt";
+  EXPECT_NE(message(j).find("key 'models.regular.material' names the explosive 'tnt'"), std::string::npos)
+      << message(j);
+  j.erase("models");
+  j.erase("charges");
+  try {
+    parse_scene(j, "bad.json");
+    ADD_FAILURE() << "a block of explosive was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json: block 'b' is made of the explosive 'tnt'"), std::string::npos)
+        << e.what();
+  }
+  j = particle_scene(5, 5, 0.01, rock, {{"disc", {{"centre", {0.04, 0.04}}, {"radius", 0.01}}}}, 6930, 1e-5);
+  j["materials"]["tnt"]["w"] = 1.5;
+  EXPECT_NE(message(j).find("materials.tnt.w"), std::string::npos) << message(j);
 }
