@@ -7,10 +7,11 @@
 // of motion), the peak pressures at P4-P6 below the charge, and the crater at 3.6 ms.
 //
 // The crater: the rock particles that failed or were thrown out, i.e. that hold no element at
-// the end (their contacts broke: material torn loose) or that moved more than one particle
-// diameter. Its top diameter is the span in x, at the reference positions, of the crater
-// particles of the top row; its depth is the surface height minus the lowest reference height
-// of a crater particle.
+// the end (every element round them failed P1-P3: torn loose from the body, or flying). Its top
+// diameter is the span in x, at the reference positions, of the crater particles of the top row;
+// its depth is the surface height minus the lowest reference height of a crater particle.
+// (Counting also the particles that moved more than a diameter took in the whole heaving
+// surface: 3.5 m across on the full run, where P1, 1 m out, moves 36 mm.)
 //
 // Sample runs:
 //   contact_burst                  the paper's lattice, 3.6 ms, out/contact_burst
@@ -69,8 +70,7 @@ int main(int argc, char** argv) {
     int failed = 0;
     for (int i = 0; i < ps.size(); ++i) {
       if (ps.charge()->particle(i)) continue;
-      const double u = std::hypot(p.x[2 * i] - p.x0[2 * i], p.x[2 * i + 1] - p.x0[2 * i + 1]);
-      if (held[i] > 0 && u <= 2 * p.radius[i]) continue;
+      if (held[i] > 0) continue;
       ++failed;
       y_lo = std::min(y_lo, p.x0[2 * i + 1]);
       if (p.x0[2 * i + 1] > top - 0.5 * rmax) x_lo = std::min(x_lo, p.x0[2 * i]), x_hi = std::max(x_hi, p.x0[2 * i]);
