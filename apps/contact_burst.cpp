@@ -82,8 +82,8 @@ int main(int argc, char** argv) {
     // 4. Energy of the charge.
     const pcmm::Charge& c = *ps.charge();
     run.value("chemical_released_j_per_m", c.released());
-    run.value("explosive_work_j_per_m", c.work(ps.elements(), p));
-    run.value("gas_energy_j_per_m", c.gas_energy(ps.elements(), p));
+    run.value("explosive_work_j_per_m", c.work(ps.group_triangles(), p));
+    run.value("gas_energy_j_per_m", c.gas_energy(ps.group_triangles(), p));
     run.value("burnt_fraction_min", [&] {
       double f = 1;
       for (int i = 0; i < ps.size(); ++i)

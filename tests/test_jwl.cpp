@@ -175,7 +175,7 @@ TEST(ChargeEnergy, ReleasedEqualsWorkOnTheRockPlusWhatRemainsInTheGas) {
   // cell 2r x 2r per particle, less the half cells at the strip's sides: (columns - 1) x 2r x 2r).
   EXPECT_NEAR(c.released(), 7.0e9 * (count / 2 - 1) * 4 * r * r, 1e-9 * c.released());
   const EnergyLedger l = sch.ledger();
-  const double work = c.work(ps->elements(), ps->p), gas = c.gas_energy(ps->elements(), ps->p);
+  const double work = c.work(ps->group_triangles(), ps->p), gas = c.gas_energy(ps->group_triangles(), ps->p);
   EXPECT_NEAR(c.released(), work + gas, 1e-9 * c.released());
   EXPECT_GT(work, 0.05 * c.released());  // the products have pushed the rock
   EXPECT_DOUBLE_EQ(l.explosive, work);

@@ -5,7 +5,6 @@
 
 #include "cdem/fem/cst_kernel.hpp"
 #include "cdem/fem/jwl.hpp"
-#include "cdem/fem/parallel.hpp"
 
 namespace cdem::pcmm {
 
@@ -14,7 +13,6 @@ Charge::Charge(const Material& jwl, std::vector<char> in_charge, const ParticleS
     : mat_(jwl), in_(std::move(in_charge)) {
   const int n = p.size();
   for (auto* a : {&t_front_, &ramp_, &F_, &V_, &E_, &p_, &V0_}) a->assign(n, 0.0);
-  x_last_ = p.x;
   x0_ = p.x0;
   for (int i = 0; i < n; ++i) {
     if (!in_[i]) continue;
@@ -26,163 +24,144 @@ Charge::Charge(const Material& jwl, std::vector<char> in_charge, const ParticleS
   }
 }
 
-void Charge::classify(const ElementSystem& es) {
-  const auto& keys = es.keys();
-  elem_.assign(es.size(), 0);
+void Charge::classify(const std::vector<Triangle>& tri) {
+  const int ng = static_cast<int>(tri.size()), np = static_cast<int>(particles_.size());
+  kind_.assign(ng, GroupKind::rock);
   explosive_.clear();
-  inert_.clear();
-  for (int e = 0; e < es.size(); ++e) {
-    const int c = in_[keys[e][0]] + in_[keys[e][1]] + in_[keys[e][2]];
+  for (int g = 0; g < ng; ++g) {
+    const int c = in_[tri[g][0]] + in_[tri[g][1]] + in_[tri[g][2]];
     if (c == 3) {
-      elem_[e] = 1, explosive_.push_back(e);
-    } else if (c > 0 && !std::binary_search(interface_.begin(), interface_.end(), keys[e])) {
-      elem_[e] = 2, inert_.push_back(e);
+      kind_[g] = GroupKind::explosive, explosive_.push_back(g);
+    } else if (c > 0 && interface_known_ && !std::binary_search(interface_.begin(), interface_.end(), tri[g])) {
+      kind_[g] = GroupKind::inert;
     }
   }
-  for (auto* a : {&share_, &dshare_, &elem_p_, &elem_V_}) a->assign(es.size(), 0.0);
+  // Each charge particle's explosive groups, in group order (the debit sums them in that order).
+  std::vector<int> slot(in_.size(), -1);
+  for (int q = 0; q < np; ++q) slot[particles_[q]] = q;
+  pg_start_.assign(np + 1, 0);
+  for (int g : explosive_)
+    for (int c = 0; c < 3; ++c) ++pg_start_[slot[tri[g][c]] + 1];
+  for (int q = 0; q < np; ++q) pg_start_[q + 1] += pg_start_[q];
+  pg_.resize(pg_start_[np]);
+  std::vector<int> fill(pg_start_.begin(), pg_start_.end() - 1);
+  for (int g : explosive_)
+    for (int c = 0; c < 3; ++c) pg_[fill[slot[tri[g][c]]]++] = g;
+  for (auto* a : {&group_V_, &group_p_, &work_half_}) a->assign(ng, 0.0);
+  force_.assign(ng, {0, 0, 0, 0, 0, 0});
 }
 
-void Charge::set_initial_volumes(const ElementSystem& es, const ParticleSet& p) {
+void Charge::set_initial_volumes(const std::vector<Triangle>& tri, const std::vector<double>& scale,
+                                 const ParticleSet& p) {
   std::fill(V0_.begin(), V0_.end(), 0.0);
-  for (int e : explosive_) {
-    const int t[3] = {es.keys()[e][0], es.keys()[e][1], es.keys()[e][2]};
+  for (int g : explosive_) {
     double xe[6];
-    gather_corners(p.x.data(), t, xe);
-    const double s = 0.5 * cst_gradients(xe).twice_area / (3.0 * es.n()[e]);
-    for (int c = 0; c < 3; ++c) V0_[t[c]] += s;
+    gather_corners(p.x.data(), tri[g].data(), xe);
+    const double s = 0.5 * cst_gradients(xe).twice_area * scale[g] / 3.0;
+    for (int c = 0; c < 3; ++c) V0_[tri[g][c]] += s;
   }
-  // A charge particle in no explosive element holds no share of the charge: it is rock.
+  // A charge particle in no explosive group holds no share of the charge: it is rock. Every group
+  // that holds it is mixed (interface) or rock either way, so no kind changes.
   std::vector<int> kept;
   for (int i : particles_)
     if (V0_[i] > 0) kept.push_back(i);
     else in_[i] = 0;
   particles_ = std::move(kept);
-  // The rock elements that hold a charge particle now are the charge's interface; any other that
+  // The groups that mix charge and rock particles now are the charge's interface; any other that
   // forms later (products or flying charge particles meeting rock) is inert (charge.hpp).
   interface_.clear();
-  for (int e = 0; e < es.size(); ++e) {
-    const auto& k = es.keys()[e];
-    const int c = in_[k[0]] + in_[k[1]] + in_[k[2]];
-    if (c > 0 && c < 3) interface_.push_back(k);
+  for (const Triangle& t : tri) {
+    const int c = in_[t[0]] + in_[t[1]] + in_[t[2]];
+    if (c > 0 && c < 3) interface_.push_back(t);
   }
   std::sort(interface_.begin(), interface_.end());
-  classify(es);
+  interface_known_ = true;
   internal0_ = internal_energy();
+  classify(tri);
 }
 
-void Charge::element_shares(const ElementSystem& es, const ParticleSet& p, const double* from, double dt) {
-  const auto& keys = es.keys();
-  const auto& n = es.n();
-  const int ne = static_cast<int>(explosive_.size());
-#pragma omp parallel for schedule(static)
-  for (int k = 0; k < ne; ++k) {
-    const int e = explosive_[k];
-    const int tc[3] = {keys[e][0], keys[e][1], keys[e][2]};
-    double xe[6], xo[6];
-    gather_corners(p.x.data(), tc, xe);
-    gather_corners(from, tc, xo);
-    if (dt != 0) {
-      double ve[6];
-      gather_corners(p.v.data(), tc, ve);
-      for (int c = 0; c < 6; ++c) xo[c] -= dt * ve[c];
-    }
-    share_[e] = 0.5 * cst_gradients(xe).twice_area / (3.0 * n[e]);
-    dshare_[e] = share_[e] - 0.5 * cst_gradients(xo).twice_area / (3.0 * n[e]);
-  }
-}
-
-void Charge::debit(const std::vector<int>& inc_start, const std::vector<int>& inc) {
-  // Half of each element's work p_e dS_e / N_e, shared by its three particles.
-  const int np = static_cast<int>(particles_.size());
-#pragma omp parallel for schedule(static)
-  for (int q = 0; q < np; ++q) {
-    const int i = particles_[q];
-    double w = 0;
-    for (int k = inc_start[i]; k < inc_start[i + 1]; ++k) {
-      const int e = inc[k] / 3;
-      if (elem_[e]) w += elem_p_[e] * dshare_[e];
-    }
-    E_[i] -= 0.5 * w / V0_[i];
-  }
-}
-
-void Charge::settle(const ElementSystem& es, const ParticleSet& p, const std::vector<int>& inc_start,
-                    const std::vector<int>& inc) {
-  if (explosive_.empty()) return;
-  element_shares(es, p, x_last_.data(), 0.0);
-  debit(inc_start, inc);
-}
-
-void Charge::update(const ElementSystem& es, const ParticleSet& p, const std::vector<int>& inc_start,
-                    const std::vector<int>& inc, double t, double dt, std::array<double, 6>* force, Stress* stress,
-                    std::array<double, 3>* deps, double* dgamma) {
-  const auto& keys = es.keys();
-  const auto& n = es.n();
-  const int ne = static_cast<int>(explosive_.size()), np = static_cast<int>(particles_.size());
+void Charge::pressures(double t, const std::vector<Triangle>& tri, const ParticleSet& p) {
   const JwlParams& j = mat_.jwl;
+  const int ne = static_cast<int>(explosive_.size()), np = static_cast<int>(particles_.size());
   for (int i : particles_) F_[i] = std::max(F_[i], std::clamp((t - t_front_[i]) / ramp_[i], 0.0, 1.0));
-  // 1. Each explosive element: its strain increment (P6, P7, for the particles' strain P15), its
-  //    own relative volume S / S(x0) (its particles' reference triangle), and its pressure
-  //    F p(V, E) (P25) with F and E the means of its particles'. The element's own volume, not
-  //    its particles' mean, is what resists a zig-zag of the particles: with the particles' mean
-  //    the zig-zag changes no particle's volume and grows freely (the burn strip collapsed).
+  // Each explosive group: its own relative volume S / S(x0) (its particles' reference triangle)
+  // and its pressure F p(V, E) (P25), F and E the means of its particles'. The triangle's own
+  // volume, not its particles' mean, is what resists a zig-zag of the particles: with the
+  // particles' mean the zig-zag changes no particle's volume and grows freely.
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < ne; ++k) {
-    const int e = explosive_[k];
-    const int tc[3] = {keys[e][0], keys[e][1], keys[e][2]};
-    double xe[6], ve[6], x0[6];
+    const int g = explosive_[k];
+    const int* tc = tri[g].data();
+    double xe[6], x0[6];
     gather_corners(p.x.data(), tc, xe);
-    gather_corners(p.v.data(), tc, ve);
     gather_corners(x0_.data(), tc, x0);
-    CstResult r;
-    const CstGradients g = cst_trial(xe, ve, Stress{}, mat_, dt, r);  // K = G = 0: the kinematics only
-    deps[e] = {r.deps[0], r.deps[1], r.deps[2]};
-    dgamma[e] = 0;
-    const double a0 = cst_gradients(x0).twice_area;
-    const double V = a0 > 0 ? r.twice_area / a0 : (V_[tc[0]] + V_[tc[1]] + V_[tc[2]]) / 3;
+    const double a = cst_gradients(xe).twice_area, a0 = cst_gradients(x0).twice_area;
+    // A triangle whose reference corners are collinear or reversed (formed after large motion)
+    // has no reference area: its particles' mean relative volume stands in.
+    const double V = a0 > 0 ? a / a0 : (V_[tc[0]] + V_[tc[1]] + V_[tc[2]]) / 3;
     const double E = (E_[tc[0]] + E_[tc[1]] + E_[tc[2]]) / 3, F = (F_[tc[0]] + F_[tc[1]] + F_[tc[2]]) / 3;
-    // An element inverted within the step (the products' elements can be turned inside out by a
-    // fast particle before P2 deletes them) carries no pressure: P25 has no meaning at V <= 0.
-    elem_V_[e] = V;
-    elem_p_[e] = r.twice_area > 0 && V > 0 ? F * jwl_pressure(j, V, E) : 0.0;
-    r.sigma = {-elem_p_[e], -elem_p_[e], 0.0, -elem_p_[e]};
-    cst_forces(g, 1.0 / n[e], r);
-    stress[e] = r.sigma;
-    for (int c = 0; c < 6; ++c) force[e][c] = r.f[c];
+    // A triangle inverted within the step (a fast particle can turn the products' elements inside
+    // out before P2 deletes them) carries no pressure: P25 has no meaning at V <= 0.
+    group_V_[g] = V;
+    group_p_[g] = a > 0 ? F * jwl_pressure(j, V, E) : 0.0;
   }
-  for (int e : inert_) {
-    stress[e] = Stress{};
-    force[e] = {0, 0, 0, 0, 0, 0};
-    deps[e] = {0, 0, 0};
-    dgamma[e] = 0;
-  }
-  // 2. The second half of each element's work, over the step's first half dt v(n-1/2).
-  element_shares(es, p, p.x.data(), dt);
-  debit(inc_start, inc);
-  // 3. Each charge particle's pressure and relative volume: the means over its explosive elements.
+  // Each charge particle's pressure and relative volume, for output: the means over its groups.
 #pragma omp parallel for schedule(static)
   for (int q = 0; q < np; ++q) {
-    const int i = particles_[q];
-    x_last_[2 * i] = p.x[2 * i], x_last_[2 * i + 1] = p.x[2 * i + 1];
+    const int i = particles_[q], m = pg_start_[q + 1] - pg_start_[q];
     double sp = 0, sv = 0;
-    int m = 0;
-    for (int k = inc_start[i]; k < inc_start[i + 1]; ++k) {
-      const int e = inc[k] / 3;
-      if (elem_[e]) sp += elem_p_[e], sv += elem_V_[e], ++m;
-    }
+    for (int k = pg_start_[q]; k < pg_start_[q + 1]; ++k) sp += group_p_[pg_[k]], sv += group_V_[pg_[k]];
     if (m > 0) p_[i] = sp / m, V_[i] = sv / m;
   }
 }
 
+void Charge::start_work(const std::vector<Triangle>& tri, const ParticleSet& p, double dt) {
+  const int ne = static_cast<int>(explosive_.size());
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < ne; ++k) {
+    const int g = explosive_[k];
+    double ve[6];
+    gather_corners(p.v.data(), tri[g].data(), ve);
+    double w = 0;
+    for (int c = 0; c < 6; ++c) w += force_[g][c] * ve[c];
+    work_half_[g] = 0.5 * dt * w;
+  }
+  dt_ = dt;
+  pending_ = true;
+}
+
+double Charge::group_work(const std::vector<Triangle>& tri, const ParticleSet& p, int g) const {
+  double ve[6];
+  gather_corners(p.v.data(), tri[g].data(), ve);
+  double w = 0;
+  for (int c = 0; c < 6; ++c) w += force_[g][c] * ve[c];
+  return work_half_[g] + 0.5 * dt_ * w;
+}
+
+void Charge::debit(const std::vector<Triangle>& tri, const ParticleSet& p) {
+  if (!pending_) return;
+  const int np = static_cast<int>(particles_.size());
+  // Each group's work W_g, a third to each of its particles (charge.hpp). The products' work on
+  // the particles lowers their energy: E_p -= (sum over its groups of W_g / 3) / V0_p.
+#pragma omp parallel for schedule(static)
+  for (int q = 0; q < np; ++q) {
+    double w = 0;
+    for (int k = pg_start_[q]; k < pg_start_[q + 1]; ++k) w += group_work(tri, p, pg_[k]);
+    const int i = particles_[q];
+    E_[i] -= w / (3.0 * V0_[i]);
+  }
+  pending_ = false;
+}
+
 double Charge::omega_max_sq(const int t[3], const double xe[6]) const {
-  // The element's own relative volume at these positions (as in update) and its particles' mean
-  // energy: the sound speed of the state the next step starts from.
+  // The triangle's own relative volume at these positions (as in pressures) and its particles'
+  // mean energy: the sound speed of the state the next step starts from.
   double x0[6];
   gather_corners(x0_.data(), t, x0);
-  const double a0 = cst_gradients(x0).twice_area;
-  const double V = a0 > 0 ? cst_gradients(xe).twice_area / a0 : (V_[t[0]] + V_[t[1]] + V_[t[2]]) / 3;
+  const double a = cst_gradients(xe).twice_area, a0 = cst_gradients(x0).twice_area;
+  const double V = a0 > 0 ? a / a0 : (V_[t[0]] + V_[t[1]] + V_[t[2]]) / 3;
   const double E = (E_[t[0]] + E_[t[1]] + E_[t[2]]) / 3;
-  const double c2 = V > 0 ? jwl_sound_speed_sq(mat_.jwl, mat_.rho, V, E) : 0.0;  // inverted: no pressure
+  const double c2 = a > 0 ? jwl_sound_speed_sq(mat_.jwl, mat_.rho, V, E) : 0.0;  // inverted: no pressure
   // A bulk material of unit density and K = c^2: the element eigenvalue 3 c^2 sum |grad N|^2 is
   // then that of the products, whose mass share rho0 S0 / 3 and stiffness rho c^2 S scale alike.
   Material bulk;
@@ -190,18 +169,11 @@ double Charge::omega_max_sq(const int t[3], const double xe[6]) const {
   return cst_omega_max_sq(xe, bulk);
 }
 
-double Charge::work(const ElementSystem& es, const ParticleSet& p) const {
-  // The first half of the current pressures' work, from the positions of their update to these
-  // (the half that settle will debit): the ledger's work of this step already holds it.
-  const auto& keys = es.keys();
+double Charge::work(const std::vector<Triangle>& tri, const ParticleSet& p) const {
+  // The debited work, and the pending step's (already in the ledger's kinetic energy).
   double pending = 0;
-  for (int e : explosive_) {
-    const int tc[3] = {keys[e][0], keys[e][1], keys[e][2]};
-    double xe[6], xo[6];
-    gather_corners(p.x.data(), tc, xe);
-    gather_corners(x_last_.data(), tc, xo);
-    pending += 0.5 * elem_p_[e] * 0.5 * (cst_gradients(xe).twice_area - cst_gradients(xo).twice_area) / es.n()[e];
-  }
+  if (pending_)
+    for (int g : explosive_) pending += group_work(tri, p, g);
   return internal0_ - internal_energy() + pending;
 }
 

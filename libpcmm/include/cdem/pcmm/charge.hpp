@@ -6,23 +6,36 @@
 // The element set changes every step (elements die when contacts break, and are born), so state
 // on elements would be lost with them; a particle lives for the whole run. Each charge particle p
 // holds:
-//   - V0_p, its share of the charge's initial volume, sum over its explosive elements of
-//     S_e / (3 N_e) at the start (the same share as the mass lumping P5);
-//   - V_p, its relative volume, advanced each step by the ratio of its explosive elements' volume
-//     share, sum S_e / (3 N_e), now to the same elements' share at the last positions (so an
-//     element that dies or is born changes V_p by nothing: V_p survives the element set);
-//   - E_p, the internal energy per unit initial volume, advanced by dE = -p dV with V0_p dV the
-//     change of that share: the work the elements' pressure forces do on the particles, so the
-//     gas energy and the gas work agree (see settle);
-//   - F_p, its burn fraction, and p_p = F_p p(V_p, E_p) (P25), its pressure.
-// An element is explosive when all three of its particles are charge particles; its stress is
-// -p I, p = F p(V, E) at the element's own relative volume V = S / S(x0) with F and E the means of
-// its particles'. The rock elements that hold charge particles at the start are the interface:
-// the gas pushes on the rock through the charge particles at the charge's edge, which belong to
-// both. Any element that forms later between charge and rock particles is inert (no force, no
-// stress, no time step): products do not bond to rock. (Without this, charge particles thrown
-// out at several km/s formed elements with the rock surface where they landed, crushed them, and
-// the time step collapsed at 0.26 ms in case E.)
+//   - V0_p, its share of the charge's initial volume: sum over its explosive elements of
+//     w_e S_e / 3 at the start, w_e the element's superposition weight (1/N_e under the paper's
+//     rule, cover.hpp), the same share as the mass lumping P5;
+//   - E_p, the internal energy per unit initial volume (E0 at the start);
+//   - F_p, its burn fraction.
+// The solver works on force groups (the copies of one triangle, particle_solver.hpp), and so does
+// the charge: a group is explosive when its three particles are charge particles. Its stress is
+// -p I with p = F p(V, E) (P25) at the triangle's own relative volume V = S / S(x0) and with F
+// and E the means of its particles'; its corner forces are those of the rock's kernel from that
+// stress, scaled by the group's weight (P14), and go through the same gather as the rock's.
+//
+// dE = -p dV, by construction: each step, each explosive group's energy is debited with exactly
+// the work its corner forces do on its particles in the ledger's pairing,
+//   W_g = sum over corners c of f_c(n) . (v_c(n-1/2) + v_c(n+1/2)) dt(n) / 2   (energy.hpp),
+// shared equally by its three particles (their shares of the group's volume are equal). That is
+// -p dV of the element to second order in the step (f_c = p w dS/dx_c for a stress -p I), and it
+// is the very work the central difference scheme turns into kinetic energy: the gas energy lost
+// and the work the gas did in the ledger are one sum, whatever the element set does afterwards
+// (an element that dies has been debited its work up to its last step). The first half of W_g is
+// taken when the forces are computed (v(n-1/2)), the second half before the next step changes the
+// element set (v(n+1/2)), both over the same groups.
+//
+// The rock elements that hold charge particles at the start are the interface: the gas pushes on
+// the rock through the charge particles at the charge's edge, which belong to both. Any element
+// that forms later between charge and rock particles is inert (no force, no stress, no time
+// step): products do not bond to rock. (Without this, charge particles thrown out at several km/s
+// formed elements with the rock surface where they landed, crushed them, and the time step
+// collapsed at 0.26 ms in case E.) A charge particle's stress (P16) is the mean of its rock
+// elements' only, and its rock strain energy is that stress over its rock volume m_p/rho - rho0
+// V0_p / rho.
 //
 // The programmed burn (METHOD.md 7, Open): the front leaves the detonation point at time t0 and
 // runs at the material's D, reaching particle p at t_p = t0 + |x0_p - x_d| / D; its burn
@@ -32,96 +45,88 @@
 #include <vector>
 
 #include "cdem/fem/material.hpp"
-#include "cdem/pcmm/elements.hpp"
 #include "cdem/pcmm/particles.hpp"
 
 namespace cdem::pcmm {
 
+// What a force group is to the charge.
+enum class GroupKind : char { rock = 0, explosive = 1, inert = 2 };
+
 class Charge {
  public:
+  using Triangle = std::array<int, 3>;
   // `in_charge[i]` flags the particles that carry `jwl`; `detonation` is the burn's starting point.
   Charge(const Material& jwl, std::vector<char> in_charge, const ParticleSet& p, const double detonation[2], double t0,
          double burn_cells);
 
-  // After every change of the element set: which elements are explosive.
-  void classify(const ElementSystem& es);
-  // Once, after the first classify: each charge particle's initial volume share V0_p.
-  void set_initial_volumes(const ElementSystem& es, const ParticleSet& p);
+  // After every rebuild of the force groups (their triangles, canonical corners): each group's
+  // kind, and each charge particle's explosive groups. Pending work (see debit) must be settled first.
+  void classify(const std::vector<Triangle>& tri);
+  // Once, after the first classify: each charge particle's initial volume share V0_p from the
+  // groups' weighted areas (`scale` = copies x weight); the particles in no explosive group are
+  // rock; the initial mixed groups become the interface. Classifies again.
+  void set_initial_volumes(const std::vector<Triangle>& tri, const std::vector<double>& scale, const ParticleSet& p);
 
   bool particle(int i) const { return in_[i] != 0; }
-  bool explosive(int e) const { return elem_[e] == 1; }
-  bool inert(int e) const { return elem_[e] == 2; }
-  // Per element of the current set: 1 explosive, 2 inert, 0 rock (the rock update skips nonzero).
-  const char* explosive_flags() const { return elem_.data(); }
+  GroupKind kind(int g) const { return kind_[g]; }
+  const std::vector<GroupKind>& kinds() const { return kind_; }
+  const double* group_pressures() const { return group_p_.data(); }
   double rho0() const { return mat_.rho; }
-  const Material& material() const { return mat_; }
+  double initial_volume(int i) const { return V0_[i]; }
 
-  // dE = -p dV is integrated as the trapezoid E(n) = E(n-1) - (p(n-1) + p(n)) / 2 dV, split in
-  // two halves taken over the element set that exists when each pressure acts:
-  //  - settle (the topology phase of step n+1, before elements are deleted): the first half, with
-  //    the old pressure p(n), over the elements that carried it, dV their volume change from x(n)
-  //    to x(n+1) = x(n) + dt(n) v(n+1/2);
-  //  - update (the internal forces phase of step n+1): the second half, with the new pressure
-  //    (jwl_energy_step, solved exactly), over the current elements, dV their volume change from
-  //    x(n+1) - dt(n+1) v(n+1/2) to x(n+1).
-  // So each element's pressure p(n) is debited its area change over dt(n) (v(n-1/2) + v(n+1/2)) / 2,
-  // the ledger's work F(n) . (v(n-1/2) + v(n+1/2)) dt(n) / 2 (energy.hpp), exactly where the
-  // area is linear in the motion (1D strain) and to second order in a step's strain otherwise,
-  // even when it dies at the next step. (Using x(n) - x(n-1) for the second half instead left
-  // the dt changes of every step in the balance: 8% in the burn test.) (Taking the halves over one set lost the work of every element that
-  // died under pressure: the balance was 70% off.) The volume change is the exact change of area
-  // between the last positions and these, not S dtheta: in a detonation a step strains an element
-  // by up to a third, and S dtheta's first-order error there is as large.
-  void settle(const ElementSystem& es, const ParticleSet& p, const std::vector<int>& inc_start,
-              const std::vector<int>& inc);
-  // The explosive elements' update at time t (the internal forces phase): their strain increments,
-  // then each charge particle's F, V, E and p, then each element's stress -p I and its corner
-  // forces divided by N (P14); zero for the inert elements. Writes the arrays of those only;
-  // `inc_start`/`inc` are the particle -> (3 e + corner) incidences of the current set.
-  void update(const ElementSystem& es, const ParticleSet& p, const std::vector<int>& inc_start,
-              const std::vector<int>& inc, double t, double dt, std::array<double, 6>* force, Stress* stress,
-              std::array<double, 3>* deps, double* dgamma);
+  // The internal forces phase at time t, before the groups' update: the burn fractions, then each
+  // explosive group's pressure (group_pressures()[g]; 0 for the other groups).
+  void pressures(double t, const std::vector<Triangle>& tri, const ParticleSet& p);
+  // The explosive group g's corner forces as gathered (by the group's owner, once per step).
+  void set_force(int g, const double f[6]) {
+    for (int c = 0; c < 6; ++c) force_[g][c] = f[c];
+  }
+  // After the groups' update, velocities v(n-1/2): the first half of each explosive group's work.
+  void start_work(const std::vector<Triangle>& tri, const ParticleSet& p, double dt);
+  // Before the element set changes (the topology phase of the next step, velocities v(n+1/2)):
+  // the second half, and each group's work W_g debited from its particles' energy.
+  void debit(const std::vector<Triangle>& tri, const ParticleSet& p);
 
-  // omega^2 of explosive element (corners t, positions xe) for the stable step (METHOD.md 11): the
-  // element eigenvalue of a bulk material with the products' current sound speed at the element's
-  // own relative volume (jwl_sound_speed_sq, taken at F = 1, an upper bound).
+  // omega^2 of explosive triangle t at positions xe for the stable step (METHOD.md 11): the element
+  // eigenvalue of a bulk material with the products' current sound speed at the triangle's own
+  // relative volume (jwl_sound_speed_sq, taken at F = 1, an upper bound).
   double omega_max_sq(const int t[3], const double xe[6]) const;
 
   // Energies, per unit thickness: the chemical energy released so far, sum V0_p E0 F_p; the
-  // internal energy of the charge (burned or not), sum V0_p E_p; and the work the products have
-  // done on the particles up to the current positions, the initial internal energy minus the
-  // current one plus the half step that settle has still to debit (es and p as after the motion).
+  // internal energy of the charge (burned or not), sum V0_p E_p; the work the products have done
+  // on the particles up to the current velocities, the debited work plus the pending step's; and
+  // the energy left in the gas, what was released and not yet turned into work.
   double released() const;
   double internal_energy() const;
-  double work(const ElementSystem& es, const ParticleSet& p) const;
-  // The energy left in the gas: what was released and not yet turned into work.
-  double gas_energy(const ElementSystem& es, const ParticleSet& p) const { return released() - work(es, p); }
+  double work(const std::vector<Triangle>& tri, const ParticleSet& p) const;
+  double gas_energy(const std::vector<Triangle>& tri, const ParticleSet& p) const { return released() - work(tri, p); }
 
-  // Per particle (0 outside the charge): burn fraction, relative volume, pressure.
+  // Per particle (0 outside the charge): burn fraction, relative volume, pressure (the means over
+  // its explosive groups at the last update).
   const std::vector<double>& burn() const { return F_; }
   const std::vector<double>& relative_volume() const { return V_; }
   const std::vector<double>& pressure() const { return p_; }
 
  private:
+  // The second half of group g's work (velocities now v(n+1/2)) added to its first.
+  double group_work(const std::vector<Triangle>& tri, const ParticleSet& p, int g) const;
   Material mat_;
   std::vector<char> in_;
-  std::vector<int> particles_;        // the charge particles
+  std::vector<int> particles_;          // the charge particles
   std::vector<double> t_front_, ramp_;  // front arrival time, burn rise time
   std::vector<double> F_, V_, E_, p_, V0_;
-  std::vector<char> elem_;            // per element of the current set
-  std::vector<int> explosive_, inert_;  // indices of the explosive and the inert elements
-  std::vector<ElementSystem::Key> interface_;  // the initial rock elements holding a charge particle, sorted
-  std::vector<double> share_, dshare_;  // per element: S / (3 N) and its change over a half step
-  std::vector<double> elem_p_, elem_V_;  // per element: pressure, relative volume
-  std::vector<double> x_last_;        // positions at the last update
-  std::vector<double> x0_;            // reference positions (the elements' reference triangles)
+  std::vector<double> x0_;              // reference positions (the triangles' reference areas)
+  std::vector<GroupKind> kind_;         // per group
+  std::vector<int> explosive_;          // the explosive groups
+  std::vector<int> pg_start_, pg_;      // per charge particle (index in particles_): its explosive groups
+  std::vector<Triangle> interface_;     // the initial mixed triangles, sorted
+  std::vector<double> group_V_, group_p_;
+  std::vector<std::array<double, 6>> force_;
+  std::vector<double> work_half_;       // per group: the first half of this step's work
+  double dt_ = 0;                       // the step of the pending work
+  bool pending_ = false;                // forces computed and not yet debited
+  bool interface_known_ = false;        // before set_initial_volumes every mixed group is interface
   double internal0_ = 0;
-  // share_ and dshare_ of the explosive elements: the change from the positions `from` - dt v to
-  // the current ones.
-  void element_shares(const ElementSystem& es, const ParticleSet& p, const double* from, double dt);
-  // Debits each charge particle's energy with its part of half its explosive elements' work,
-  // elem_p_ times dshare_ (each element's work shared equally by its three particles).
-  void debit(const std::vector<int>& inc_start, const std::vector<int>& inc);
 };
 
 }  // namespace cdem::pcmm

@@ -12,6 +12,7 @@
 #include "cdem/fem/solver.hpp"
 #include "cdem/pcmm/charge.hpp"
 #include "cdem/pcmm/contacts.hpp"
+#include "cdem/pcmm/cover.hpp"
 #include "cdem/pcmm/elements.hpp"
 #include "cdem/pcmm/particles.hpp"
 
@@ -41,9 +42,12 @@ class ParticleSolver final : public Solver {
   void fix(int particle, int comp) { dofs.fix(particle, comp); }
   int add_velocity_function(const VelocityFunction& f) { return dofs.add_function(f); }
   void prescribe_velocity(int particle, int comp, int function) { dofs.prescribe(particle, comp, function); }
-  // The reference path of the exact-skip test: examine every host every step.
+  // The reference path of the exact-skip test: every step, examine every host, recompute every N
+  // and rebuild the force groups (the skip path does each only where contacts changed).
   void set_full_rebuild(bool full) { full_ = full; }
   void set_stress_memory(StressMemory m) { memory_ = m; }
+  // How the superposition weights 1/N are chosen (cover.hpp); the paper's clique rule by default.
+  void set_cover_rule(CoverRule c) { cover_ = c; }
   ElementRules& rules() { return rules_; }
   // An explosive charge among the particles (charge.hpp).
   void set_charge(std::unique_ptr<Charge> c) { charge_ = std::move(c); }
@@ -76,9 +80,14 @@ class ParticleSolver final : public Solver {
   std::string element_name(int e) const;
   double kinetic_energy() const;
   std::array<double, 2> momentum() const;
-  const std::vector<Stress>& element_stress() const { return elem_stress_; }
-  const Charge* charge() const { return charge_.get(); }
+  // Each element's stress (in the order of elements().keys()).
+  std::vector<Stress> element_stress() const;
+  // Each element's weight 1/N_e under the cover rule (the factor of its mass share and forces).
+  std::vector<double> element_weights() const;
   const std::vector<Dashpot>& dashpots() const { return dashpots_; }
+  const Charge* charge() const { return charge_.get(); }
+  // The force groups' triangles (canonical corners), in group order.
+  const std::vector<std::array<int, 3>>& group_triangles() const { return group_tri_; }
 
   // --- state ---
   ParticleSet p;
@@ -86,26 +95,35 @@ class ParticleSolver final : public Solver {
   PointDofs dofs;
 
  private:
-  void rebuild_incidence(const std::vector<ElementSystem::Key>& old_keys);
-  double charge_strain_energy() const;
+  void rebuild_groups(const std::vector<ElementSystem::Key>& old_keys);
+  template <MaterialModel M>
+  double update_groups(double dt);
   std::string name_;
   Material mat_;
   double delta_, skin_;
   ElementRules rules_;
-  bool full_ = false, finalized_ = false;
+  bool full_ = false, finalized_ = false, grouped_ = false;
   StressMemory memory_ = StressMemory::elements;
+  CoverRule cover_ = CoverRule::clique;
+  std::vector<double> even_weight_;  // the even cover's weights, per element (cover_ == even)
   double gravity_[2] = {0, 0};
   double alpha_ = 0;
   CandidateList cand_;
   ContactLists contacts_, touching_;
+  ContactChanges changes_;
   ElementSystem elems_;
-  // Per element, for the current element set.
-  std::vector<std::array<double, 6>> elem_force_;
-  std::vector<Stress> elem_stress_;
-  std::vector<std::array<double, 3>> elem_deps_;
-  std::vector<double> elem_dgamma_;
-  // Particle -> (3 e + corner) incidences, in element order, for the gather.
-  std::vector<int> inc_start_, inc_;
+  // The force computation works on groups: the copies of one triangle (ElementSystem::leaders)
+  // that hold the same stress, computed once and counted mult times. Per group: its corners from
+  // the smallest, copies, N, its first element, and its stress (and the next step's).
+  std::vector<std::array<int, 3>> group_tri_;
+  std::vector<int> group_mult_, group_n_, group_key_;
+  std::vector<double> group_scale_;  // mult / N: the force scale of the group (P14, times its copies)
+  std::vector<Stress> group_stress_, group_stress_next_;
+  std::vector<int> elem_group_;  // the group of each element
+  // Per chunk of particles (kGatherChunk), entries 2 g + (1 if the chunk owns g) of the groups with a
+  // corner in it, in group order; and each particle's element count (copies included).
+  std::vector<int> chunk_start_, chunk_entry_, elem_count_;
+  std::vector<Stress> particle_stress_old_;  // StressMemory::particles only
   std::unique_ptr<Charge> charge_;
   std::vector<char> viscous_;       // per particle: on a viscous boundary (set-up)
   std::vector<Dashpot> dashpots_;
