@@ -3,11 +3,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include "cdem/fem/energy.hpp"
 #include "cdem/fem/errors.hpp"
 #include "cdem/fem/jwl.hpp"
+#include "cdem/fem/parallel.hpp"
 #include "cdem/fem/scene.hpp"
 #include "cdem/fem/scheduler.hpp"
 #include "cdem/pcmm/particle_builder.hpp"
@@ -99,10 +101,10 @@ TEST(Jwl, ChapmanJouguetPointOfTnt) {
 // the burn fraction rises, and at D = D_CJ that line touches the products' Hugoniot only at the
 // CJ point: a steady front carries P_CJ (20.27 GPa). The discrete front (a 3-cell ramp, no
 // artificial viscosity) steepens toward it over its run: its peaks at 0.1-0.2 m were measured at
-// 18.1-19.0 GPa, rising along the strip. So: every peak there within 12% of P_CJ and none above
+// 18.1-19.8 GPa, rising along the strip. So: every peak there within 12% of P_CJ and none above
 // it by more than 5% (the front must not overshoot the CJ state), the peaks rising with distance.
-// Energy: in 1D strain an element's area is linear in the motion, so the products' energy change
-// and the ledger's work are the same sum (charge.hpp, settle): the balance holds to round-off.
+// Energy: every force is a gas force, and the products' energy is debited with exactly the work
+// of their forces in the ledger's pairing (charge.hpp): the balance holds to round-off.
 TEST(ProgrammedBurn, ReachesTheChapmanJouguetState) {
   const CjState cj = jwl_cj_state(paper_tnt(), kRho0);
   const int nx = 150;
@@ -146,13 +148,11 @@ TEST(ProgrammedBurn, ReachesTheChapmanJouguetState) {
 // E0; it equals the work the products did on the particles (ledger: explosive) plus what remains
 // in the gas (the charge's own bookkeeping, to round-off); and that work is the kinetic and
 // strain energy of rock and products (the ledger's balance, which is what this test is about).
-// In 1D strain the products' energy change is the ledger's work exactly (charge.hpp), so what
+// The products' energy change is the ledger's work of their forces exactly (charge.hpp), so what
 // is left is the rock's incremental (rate-form) elasticity under a 10 GPa compression: the
 // stored energy measured from the current stresses differs from the stress work by the order of
-// the volumetric strain times the strain energy: measured 0.61% of the work (balance error
-// 0.3%). Bound: 1%. (In 2D, round a disc charge in rock, the same account is 0.4% off at 20 us
-// and 12-19% off at 22-30 us, once the products crush the rock elements at the charge's edge:
-// a known limit, see the report.)
+// the volumetric strain times the strain energy: measured 0.13% of the work (balance error
+// 0.07%). Bound: 1%. (The 2D account is BurstInRock below.)
 TEST(ChargeEnergy, ReleasedEqualsWorkOnTheRockPlusWhatRemainsInTheGas) {
   const int nx = 150;
   const double r = 1e-3;
@@ -222,4 +222,113 @@ TEST(ChargeInput, ErrorsNameTheKey) {
   j = particle_scene(5, 5, 0.01, rock, {{"disc", {{"centre", {0.04, 0.04}}, {"radius", 0.01}}}}, 6930, 1e-5);
   j["materials"]["tnt"]["w"] = 1.5;
   EXPECT_NE(message(j).find("materials.tnt.w"), std::string::npos) << message(j);
+}
+
+namespace {
+// Case E in small: a half-disc charge of radius `rc` flush with the top of a lattice of case E's
+// rock (CASES.md E), at its centre, detonated there at t = 0; the left, right and bottom sides
+// viscous, the top free. 81 x 61 particles of r 5 mm: 4941 particles, two gather chunks.
+struct SmallBurst {
+  Scene s;
+  std::unique_ptr<pcmm::ParticleSolver> ps;
+  Scheduler sch;
+  SmallBurst(double rc, bool all_gas) {
+    const int nx = 81, ny = 61;
+    const double r = 5e-3, W = 2 * r * (nx - 1), H = 2 * r * (ny - 1);
+    const nlohmann::json rock = {{"model", "mohr_coulomb"}, {"rho", 2500}, {"E", 20e9}, {"nu", 0.25},
+                                 {"C", 0.1e6},              {"T", 0.05e6}, {"phi", 30}};
+    const nlohmann::json charge = all_gas ? nlohmann::json{{"box", {-1, -1, 1, 1}}, {"detonation", {W / 2, H}}}
+                                          : nlohmann::json{{"disc", {{"centre", {W / 2, H}}, {"radius", rc}}}};
+    nlohmann::json j = particle_scene(nx, ny, r, rock, charge, 6930, 1);
+    if (!all_gas)
+      j["boundaries"] = {{{"block", "b"}, {"side", "left"}, {"viscous", true}},
+                         {{"block", "b"}, {"side", "right"}, {"viscous", true}},
+                         {{"block", "b"}, {"side", "bottom"}, {"viscous", true}}};
+    s = parse_scene(j, "small_burst.json");
+    ps = pcmm::build_particles(s, s.models.at("regular"), 0);
+    sch.add(ps.get());
+  }
+  // Runs `steps` steps; returns the largest balance error seen.
+  double run(long steps) {
+    RunControl rc = s.time;
+    rc.max_steps = steps;
+    rc.energy_guard = 0;  // the tests read the ledger themselves
+    double worst = 0;
+    sch.add_observer([&](const StepInfo&, const RunResult&) { worst = std::max(worst, sch.ledger().balance_error); });
+    sch.run(rc);
+    return worst;
+  }
+};
+}  // namespace
+
+// The gas's energy accounting is exact by construction in 2D too (charge.hpp): a square of
+// explosive alone (81 x 61 particles), detonated at the middle of its top, bursts into free
+// space over 300 steps, its elements straining, inverting and dying at the free edges. Every
+// force is a gas force, so the kinetic energy (the central difference scheme's exact pairing of
+// force and motion, energy.hpp) equals the gas's energy loss to round-off: sums of ~10^5 terms of
+// either sign, ~1e-12 relative (measured 2e-11 at the worst); bound 1e-9.
+TEST(ChargeEnergy, PureGasBurstKeepsTheBalanceToRoundOff) {
+  SmallBurst b(0, true);
+  const long e0 = b.ps->elements().size();
+  const double worst = b.run(300);
+  const EnergyLedger l = b.sch.ledger();
+  std::printf("gas burst: elements %ld -> %d, kinetic %.6g J/m, gas work %.6g, worst balance %.3g\n", e0,
+              b.ps->elements().size(), l.kinetic, l.explosive, worst);
+  EXPECT_LT(b.ps->elements().size(), e0);  // elements died
+  EXPECT_GT(l.kinetic, 0.01 * b.ps->charge()->released());
+  EXPECT_LT(worst, 1e-9);
+}
+
+// Energy accounting in 2D (issue 5): a half-disc charge of radius 0.1 m at the top of case E's
+// soft rock, 300 steps (0.35 ms: the burn completes at 14 us; the products crater the rock; the
+// wave runs into the viscous sides). The chemical energy released equals the work the products
+// did on the particles plus what remains in the gas (the charge's bookkeeping: round-off), and
+// that work is what the rock and particles hold or lost: kinetic + strain + plastic + absorbed by
+// the dashpots (the ledger's balance). The gas's own part of the balance is exact (the test
+// above); what is left is the rock's own ledger error: its rate-form elasticity, whose stored
+// energy measured from the current stresses differs from the stress work by the order of the
+// volumetric strain times the strain energy, and the stress elements carry off when they die.
+// Measured: 3.0% at its worst (t = 21-32 us, when the rock at the charge's edge is compressed
+// by tens of percent and holds 4.4 MJ/m of strain energy, a fifth of the work; counting that
+// energy from the elements' stresses instead of the particles' makes it 5.4%), falling to 0.64%
+// once the strain energy has run off as waves (and 1.28% of the work at the end). Bounds: 4% at
+// the worst, 1% at the end. (With the triangles' reference areas taken from the particles'
+// reference positions, the products did 24 times the chemical energy of work here: charge.hpp.)
+TEST(ChargeEnergy, BurstInRockReleasedEqualsWorkOnTheRockPlusWhatRemainsInTheGas) {
+  SmallBurst b(0.1, false);
+  const double worst = b.run(300);
+  const pcmm::Charge& c = *b.ps->charge();
+  const EnergyLedger l = b.sch.ledger();
+  const double work = c.work(b.ps->group_triangles(), b.ps->p), gas = c.gas_energy(b.ps->group_triangles(), b.ps->p);
+  const double moved = l.kinetic + l.strain + l.plastic + l.boundary + l.damping;
+  std::printf("burst in rock: released %.6g J/m, work %.6g, gas %.6g, KE %.4g U %.4g plastic %.4g boundary %.4g "
+              "(%.3g%% of the work off), balance %.3g, worst %.3g\n",
+              c.released(), work, gas, l.kinetic, l.strain, l.plastic, l.boundary, 100 * (moved - work) / work,
+              l.balance_error, worst);
+  EXPECT_NEAR(c.released(), work + gas, 1e-9 * c.released());
+  EXPECT_DOUBLE_EQ(l.explosive, work);
+  EXPECT_GT(work, 0.1 * c.released());
+  EXPECT_GT(l.plastic, 0.0);
+  EXPECT_NEAR(moved, work, 0.02 * work);
+  EXPECT_LT(l.balance_error, 0.01);
+  EXPECT_LT(worst, 0.04);
+}
+
+// DESIGN.md "Threads": the charge's passes (pressures, work, debit) write each result from one
+// thread and the explosive forces go through the rock's fixed-order gather, so a burst in rock
+// over two gather chunks gives the same bits on 1 and 2 threads.
+TEST(ChargeEnergy, OneAndTwoThreadsGiveTheSameBits) {
+  std::vector<double> x[2], v[2], e[2];
+  for (int k = 0; k < 2; ++k) {
+    set_threads(k + 1);
+    SmallBurst b(0.1, false);
+    b.run(150);
+    x[k] = b.ps->p.x, v[k] = b.ps->p.v;
+    e[k] = {b.sch.ledger().explosive, b.sch.ledger().plastic, b.ps->charge()->internal_energy()};
+    e[k].insert(e[k].end(), b.ps->charge()->pressure().begin(), b.ps->charge()->pressure().end());
+  }
+  set_threads(0);
+  for (auto* a : {x, v, e})
+    EXPECT_EQ(0, std::memcmp(a[0].data(), a[1].data(), a[0].size() * sizeof(double)));
+  EXPECT_EQ(x[0].size(), x[1].size());
 }

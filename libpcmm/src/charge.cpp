@@ -13,7 +13,6 @@ Charge::Charge(const Material& jwl, std::vector<char> in_charge, const ParticleS
     : mat_(jwl), in_(std::move(in_charge)) {
   const int n = p.size();
   for (auto* a : {&t_front_, &ramp_, &F_, &V_, &E_, &p_, &V0_}) a->assign(n, 0.0);
-  x0_ = p.x0;
   for (int i = 0; i < n; ++i) {
     if (!in_[i]) continue;
     particles_.push_back(i);
@@ -24,7 +23,7 @@ Charge::Charge(const Material& jwl, std::vector<char> in_charge, const ParticleS
   }
 }
 
-void Charge::classify(const std::vector<Triangle>& tri) {
+void Charge::classify(const std::vector<Triangle>& tri, const ParticleSet& p) {
   const int ng = static_cast<int>(tri.size()), np = static_cast<int>(particles_.size());
   kind_.assign(ng, GroupKind::rock);
   explosive_.clear();
@@ -47,6 +46,30 @@ void Charge::classify(const std::vector<Triangle>& tri) {
   std::vector<int> fill(pg_start_.begin(), pg_start_.end() - 1);
   for (int g : explosive_)
     for (int c = 0; c < 3; ++c) pg_[fill[slot[tri[g][c]]]++] = g;
+  // Each explosive triangle's reference area: kept while it lives; a new one starts at its
+  // particles' mean relative volume (charge.hpp).
+  std::vector<std::pair<Triangle, double>> ref;
+  ref.reserve(explosive_.size());
+  group_a0_.assign(ng, 0.0);
+  for (int g : explosive_) {
+    const Triangle& t = tri[g];
+    const auto it = std::lower_bound(ref_.begin(), ref_.end(), std::make_pair(t, -1e300));
+    double a0;
+    if (it != ref_.end() && it->first == t) {
+      a0 = it->second;
+    } else {
+      double xe[6];
+      gather_corners(p.x.data(), t.data(), xe);
+      const double Vm = (V_[t[0]] + V_[t[1]] + V_[t[2]]) / 3;
+      a0 = cst_gradients(xe).twice_area / (Vm > 0 ? Vm : 1.0);
+    }
+    group_a0_[g] = a0;
+    ref.emplace_back(t, a0);
+  }
+  std::sort(ref.begin(), ref.end());
+  ref.erase(std::unique(ref.begin(), ref.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+            ref.end());
+  ref_ = std::move(ref);
   for (auto* a : {&group_V_, &group_p_, &work_half_}) a->assign(ng, 0.0);
   force_.assign(ng, {0, 0, 0, 0, 0, 0});
 }
@@ -77,28 +100,23 @@ void Charge::set_initial_volumes(const std::vector<Triangle>& tri, const std::ve
   std::sort(interface_.begin(), interface_.end());
   interface_known_ = true;
   internal0_ = internal_energy();
-  classify(tri);
+  classify(tri, p);
 }
 
 void Charge::pressures(double t, const std::vector<Triangle>& tri, const ParticleSet& p) {
   const JwlParams& j = mat_.jwl;
   const int ne = static_cast<int>(explosive_.size()), np = static_cast<int>(particles_.size());
   for (int i : particles_) F_[i] = std::max(F_[i], std::clamp((t - t_front_[i]) / ramp_[i], 0.0, 1.0));
-  // Each explosive group: its own relative volume S / S(x0) (its particles' reference triangle)
-  // and its pressure F p(V, E) (P25), F and E the means of its particles'. The triangle's own
+  // Each explosive group: its own relative volume S / S_ref and its pressure F p(V, E) (P25), F and E the means of its particles'. The triangle's own
   // volume, not its particles' mean, is what resists a zig-zag of the particles: with the
   // particles' mean the zig-zag changes no particle's volume and grows freely.
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < ne; ++k) {
     const int g = explosive_[k];
     const int* tc = tri[g].data();
-    double xe[6], x0[6];
+    double xe[6];
     gather_corners(p.x.data(), tc, xe);
-    gather_corners(x0_.data(), tc, x0);
-    const double a = cst_gradients(xe).twice_area, a0 = cst_gradients(x0).twice_area;
-    // A triangle whose reference corners are collinear or reversed (formed after large motion)
-    // has no reference area: its particles' mean relative volume stands in.
-    const double V = a0 > 0 ? a / a0 : (V_[tc[0]] + V_[tc[1]] + V_[tc[2]]) / 3;
+    const double a = cst_gradients(xe).twice_area, V = a / group_a0_[g];
     const double E = (E_[tc[0]] + E_[tc[1]] + E_[tc[2]]) / 3, F = (F_[tc[0]] + F_[tc[1]] + F_[tc[2]]) / 3;
     // A triangle inverted within the step (a fast particle can turn the products' elements inside
     // out before P2 deletes them) carries no pressure: P25 has no meaning at V <= 0.
@@ -153,13 +171,10 @@ void Charge::debit(const std::vector<Triangle>& tri, const ParticleSet& p) {
   pending_ = false;
 }
 
-double Charge::omega_max_sq(const int t[3], const double xe[6]) const {
+double Charge::omega_max_sq(int g, const int t[3], const double xe[6]) const {
   // The triangle's own relative volume at these positions (as in pressures) and its particles'
   // mean energy: the sound speed of the state the next step starts from.
-  double x0[6];
-  gather_corners(x0_.data(), t, x0);
-  const double a = cst_gradients(xe).twice_area, a0 = cst_gradients(x0).twice_area;
-  const double V = a0 > 0 ? a / a0 : (V_[t[0]] + V_[t[1]] + V_[t[2]]) / 3;
+  const double a = cst_gradients(xe).twice_area, V = a / group_a0_[g];
   const double E = (E_[t[0]] + E_[t[1]] + E_[t[2]]) / 3;
   const double c2 = a > 0 ? jwl_sound_speed_sq(mat_.jwl, mat_.rho, V, E) : 0.0;  // inverted: no pressure
   // A bulk material of unit density and K = c^2: the element eigenvalue 3 c^2 sum |grad N|^2 is

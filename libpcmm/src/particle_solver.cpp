@@ -195,7 +195,7 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   const int ng = static_cast<int>(group_tri_.size());
   group_stress_next_.resize(ng);
   group_scale_.resize(ng);
-  if (charge_) charge_->classify(group_tri_);
+  if (charge_) charge_->classify(group_tri_, p);
   // A group's force scale: its copies times each copy's weight, 1/N (P14) or the even cover's; an
   // inert group of a charge (charge.hpp) has none.
   for (int g = 0; g < ng; ++g)
@@ -257,7 +257,7 @@ DtEstimate ParticleSolver::stable_dt() const {
       gather_corners(p.x.data(), group_tri_[g].data(), xe);
       const GroupKind k = charge_ ? charge_->kind(g) : GroupKind::rock;
       if (k == GroupKind::inert) continue;  // no force, no frequency
-      const double w2 = k == GroupKind::explosive ? charge_->omega_max_sq(group_tri_[g].data(), xe)
+      const double w2 = k == GroupKind::explosive ? charge_->omega_max_sq(g, group_tri_[g].data(), xe)
                                                   : cst_omega_max_sq(xe, mat_);
       if (w2 > w2max || !(w2 == w2)) w2max = w2, arg = g;
     }

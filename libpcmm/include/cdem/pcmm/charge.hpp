@@ -13,8 +13,12 @@
 //   - F_p, its burn fraction.
 // The solver works on force groups (the copies of one triangle, particle_solver.hpp), and so does
 // the charge: a group is explosive when its three particles are charge particles. Its stress is
-// -p I with p = F p(V, E) (P25) at the triangle's own relative volume V = S / S(x0) and with F
-// and E the means of its particles'; its corner forces are those of the rock's kernel from that
+// -p I with p = F p(V, E) (P25) at the triangle's own relative volume V = S / S_ref and with F
+// and E the means of its particles'. S_ref is the triangle's area at the start; a triangle born
+// later starts at its particles' mean relative volume (S_ref = S / mean V_p), and keeps its S_ref
+// while it lives. (Taking S_ref from the particles' reference positions gave a triangle born
+// after large motion any V at all: born at V << 1 it carried the cold terms' enormous pressure,
+// energy nobody paid for, and a burst in rock did 20 times its chemical energy of work.) Its corner forces are those of the rock's kernel from that
 // stress, scaled by the group's weight (P14), and go through the same gather as the rock's.
 //
 // dE = -p dV, by construction: each step, each explosive group's energy is debited with exactly
@@ -42,6 +46,7 @@
 // fraction then rises linearly from 0 to 1 over the time the front takes to cross `burn_cells`
 // particle diameters, and never falls.
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "cdem/fem/material.hpp"
@@ -61,7 +66,7 @@ class Charge {
 
   // After every rebuild of the force groups (their triangles, canonical corners): each group's
   // kind, and each charge particle's explosive groups. Pending work (see debit) must be settled first.
-  void classify(const std::vector<Triangle>& tri);
+  void classify(const std::vector<Triangle>& tri, const ParticleSet& p);
   // Once, after the first classify: each charge particle's initial volume share V0_p from the
   // groups' weighted areas (`scale` = copies x weight); the particles in no explosive group are
   // rock; the initial mixed groups become the interface. Classifies again.
@@ -90,7 +95,7 @@ class Charge {
   // omega^2 of explosive triangle t at positions xe for the stable step (METHOD.md 11): the element
   // eigenvalue of a bulk material with the products' current sound speed at the triangle's own
   // relative volume (jwl_sound_speed_sq, taken at F = 1, an upper bound).
-  double omega_max_sq(const int t[3], const double xe[6]) const;
+  double omega_max_sq(int g, const int t[3], const double xe[6]) const;
 
   // Energies, per unit thickness: the chemical energy released so far, sum V0_p E0 F_p; the
   // internal energy of the charge (burned or not), sum V0_p E_p; the work the products have done
@@ -115,12 +120,12 @@ class Charge {
   std::vector<int> particles_;          // the charge particles
   std::vector<double> t_front_, ramp_;  // front arrival time, burn rise time
   std::vector<double> F_, V_, E_, p_, V0_;
-  std::vector<double> x0_;              // reference positions (the triangles' reference areas)
+  std::vector<std::pair<Triangle, double>> ref_;  // explosive triangles' twice reference areas, sorted
   std::vector<GroupKind> kind_;         // per group
   std::vector<int> explosive_;          // the explosive groups
   std::vector<int> pg_start_, pg_;      // per charge particle (index in particles_): its explosive groups
   std::vector<Triangle> interface_;     // the initial mixed triangles, sorted
-  std::vector<double> group_V_, group_p_;
+  std::vector<double> group_a0_, group_V_, group_p_;
   std::vector<std::array<double, 6>> force_;
   std::vector<double> work_half_;       // per group: the first half of this step's work
   double dt_ = 0;                       // the step of the pending work
