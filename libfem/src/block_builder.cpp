@@ -61,9 +61,15 @@ void apply_boundaries(const Scene& s, PointDofs& dofs, const std::function<bool(
 }
 
 void build_blocks(const Scene& s, int level, BlockSolver& b) {
-  if (!s.charges.empty())
-    throw InputError(s.file + ": the scene's charges need a particle model (--model): blocks carry no explosive");
-  for (const auto& bs : s.blocks) b.add_block(bs.name, build_mesh(bs.mesh, level, s.file), s.materials.at(bs.material));
+  for (const auto& c : s.charges)
+    if (!c.whole_block)
+      throw InputError(s.file + ": the charge in '" + c.body +
+                       "' is a region of a rock block and needs a particle model (--model); a block is explosive only as a whole");
+  for (const auto& bs : s.blocks) {
+    const int k = b.add_block(bs.name, build_mesh(bs.mesh, level, s.file), s.materials.at(bs.material));
+    for (const auto& c : s.charges)
+      if (c.body == bs.name) b.set_burn(k, BurnSpec{{c.detonation[0], c.detonation[1]}, c.time, c.burn_cells});
+  }
   b.dofs.resize(b.num_nodes());
   apply_boundaries(
       s, b.dofs, [](const BoundarySpec&) { return true; }, [&](const Selection& w) { return select_nodes(b, w); },

@@ -55,9 +55,6 @@ std::array<double, 2> update_element_range(int begin, int end, const std::array<
 
 int BlockSolver::add_block(const std::string& name, const TriMesh& mesh, const Material& material) {
   if (finalized_) throw std::logic_error("BlockSolver::add_block after finalize");
-  if (material.model == MaterialModel::jwl)
-    throw InputError("block '" + name + "': the explosive material '" + material.name +
-                     "' needs a particle charge (charge.hpp); blocks have no JWL state");
   Block b;
   b.name = name;
   b.material = material;
@@ -102,7 +99,27 @@ void BlockSolver::finalize() {
     if (!(mass[n] > 0)) throw InputError(node_name(n) + " belongs to no element (it has no mass)");
   corner_incidence(nn, tri, node_elem_start_, node_elem_);
   plastic_work_.assign(blocks_.size(), 0.0);
+  has_burn_.resize(blocks_.size(), 0);
+  burn_.resize(blocks_.size());
+  jwl_.clear();
+  jwl_of_.assign(blocks_.size(), -1);
+  for (std::size_t k = 0; k < blocks_.size(); ++k) {
+    const Block& b = blocks_[k];
+    if (b.material.model != MaterialModel::jwl) continue;
+    if (!has_burn_[k])
+      throw InputError("block '" + b.name + "' is made of the explosive '" + b.material.name +
+                       "' and has no burn (its detonation: a 'charges' entry naming it)");
+    jwl_of_[k] = static_cast<int>(jwl_.size());
+    jwl_.emplace_back(b.material, burn_[k], b.elem_begin, b.elem_end, tri.data(), x0.data());
+  }
   finalized_ = true;
+}
+
+void BlockSolver::set_burn(int block, const BurnSpec& burn) {
+  has_burn_.resize(blocks_.size(), 0);
+  burn_.resize(blocks_.size());
+  burn_.at(block) = burn;
+  has_burn_[block] = 1;
 }
 
 void BlockSolver::fix(int node, int comp) {
@@ -193,7 +210,8 @@ DtEstimate BlockSolver::stable_dt() const {
         const auto& t = tri[e];
         double xe[6];
       gather_corners(x.data(), t.data(), xe);
-        const double w2 = cst_omega_max_sq(xe, b.material);
+        const JwlBlock* j = jwl(static_cast<int>(&b - blocks_.data()));
+        const double w2 = j ? j->omega_max_sq(e, xe) : cst_omega_max_sq(xe, b.material);
         if (w2 > w2max[c] || !(w2 == w2)) {
           w2max[c] = w2;
           arg[c] = e;
@@ -233,7 +251,9 @@ void BlockSolver::update_elements(const StepInfo& s) {
       case MaterialModel::elastic: run.template operator()<MaterialModel::elastic>(); break;
       case MaterialModel::mohr_coulomb: run.template operator()<MaterialModel::mohr_coulomb>(); break;
       case MaterialModel::water: run.template operator()<MaterialModel::water>(); break;
-      case MaterialModel::jwl: break;  // add_block rejects it: explosive lives in a particle charge
+      case MaterialModel::jwl:
+        jwl_[jwl_of_[&b - blocks_.data()]].update(tri.data(), x.data(), v.data(), s.t, s.dt, stress.data(), elem_force.data());
+        break;
     }
     plastic_work_[&b - blocks_.data()] += r[0];
     if (r[1] > 0) {
@@ -292,6 +312,7 @@ void BlockSolver::integrate(const StepInfo& s) {
 
 double BlockSolver::strain_energy(const Block& b) const {
   double u = 0;
+  if (b.material.model == MaterialModel::jwl) return u;  // the products' energy is their E (jwl_block.hpp)
   for (int e = b.elem_begin; e < b.elem_end; ++e) {
     double xe[6];
     gather_corners(x.data(), tri[e].data(), xe);
@@ -316,6 +337,7 @@ void BlockSolver::add_energy(EnergyLedger& l) const {
   l.kinetic += kinetic_energy();
   l.strain += strain_energy();
   for (double w : plastic_work_) l.plastic += w;
+  for (const JwlBlock& j : jwl_) l.explosive += j.work(tri.data(), v.data(), elem_force.data());
   works_.add_to(l);
 }
 

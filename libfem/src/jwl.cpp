@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "cdem/fem/cst_kernel.hpp"
+
 namespace cdem {
 
 namespace {
@@ -30,6 +32,15 @@ double jwl_sound_speed_sq(const JwlParams& j, double rho0, double V, double E) {
   const double p = c.f + j.w * E / V;
   const double dp_dV_E = c.df - j.w * E / (V * V);
   return std::max(0.0, V * V / rho0 * (j.w * p / V - dp_dV_E));
+}
+
+double jwl_omega_max_sq(const JwlParams& j, double rho0, double V, double E, const double xe[6]) {
+  const double c2 = V > 0 ? jwl_sound_speed_sq(j, rho0, V, E) : 0.0;
+  // A bulk material of unit density and K = c^2: the element eigenvalue 3 c^2 sum |grad N|^2 is
+  // then that of the products, whose mass share rho0 S0 / 3 and stiffness rho c^2 S scale alike.
+  Material bulk;
+  bulk.rho = 1, bulk.K = c2, bulk.G = 0;
+  return cst_omega_max_sq(xe, bulk);
 }
 
 double jwl_isentrope_pressure(const JwlParams& j, double V) {

@@ -223,14 +223,22 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
   for (Params c : root.objects("charges")) {
     ChargeSpec cs;
     cs.body = c.text("body");
-    bool found = false;
-    for (const auto& b : s.blocks) found = found || b.name == cs.body;
-    if (!found) c.fail("body", "names no block of the scene: '" + cs.body + "'");
+    const BlockSpec* body = nullptr;
+    for (const auto& b : s.blocks)
+      if (b.name == cs.body) body = &b;
+    if (!body) c.fail("body", "names no block of the scene: '" + cs.body + "'");
     cs.material = c.text("material");
     const auto mat = s.materials.find(cs.material);
     if (mat == s.materials.end()) c.fail("material", "names no material of the scene: '" + cs.material + "'");
     if (mat->second.model != MaterialModel::jwl) c.fail("material", "must be a jwl material: '" + cs.material + "'");
-    if (auto d = c.optional_object("disc")) {
+    // A block made of explosive is a charge as a whole (jwl_block.hpp): no region; its detonation point is required.
+    cs.whole_block = s.materials.at(body->material).model == MaterialModel::jwl;
+    if (cs.whole_block) {
+      if (cs.material != body->material)
+        c.fail("material", "must be the material of the explosive block '" + cs.body + "': '" + body->material + "'");
+      if (c.has("disc") || c.has("box")) c.fail(c.has("disc") ? "disc" : "box", "is not allowed: block '" + cs.body + "' is explosive as a whole");
+      if (!c.has("detonation")) c.fail("detonation", "is required for the explosive block '" + cs.body + "'");
+    } else if (auto d = c.optional_object("disc")) {
       const auto ctr = d->numbers("centre", 2);
       cs.centre[0] = ctr[0], cs.centre[1] = ctr[1];
       cs.radius = d->number("radius", Range::positive());
@@ -408,10 +416,14 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
   }
   root.finish();
   if (s.blocks.empty() && s.particle_sets.empty()) throw InputError(file + ": the scene has no blocks and no particles");
-  for (const auto& b : s.blocks)
-    if (s.materials.at(b.material).model == MaterialModel::jwl)
+  for (const auto& b : s.blocks) {
+    if (s.materials.at(b.material).model != MaterialModel::jwl) continue;
+    bool burn = false;
+    for (const auto& c : s.charges) burn = burn || c.body == b.name;
+    if (!burn)
       throw InputError(file + ": block '" + b.name + "' is made of the explosive '" + b.material +
-                       "'; explosive goes in a particle model's charge ('charges')");
+                       "' and has no burn: a 'charges' entry naming it gives its detonation");
+  }
   return s;
 }
 

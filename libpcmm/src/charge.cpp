@@ -16,7 +16,7 @@ Charge::Charge(const Material& jwl, std::vector<char> in_charge, const ParticleS
   for (int i = 0; i < n; ++i) {
     if (!in_[i]) continue;
     particles_.push_back(i);
-    t_front_[i] = t0 + std::hypot(p.x0[2 * i] - detonation[0], p.x0[2 * i + 1] - detonation[1]) / mat_.jwl.D;
+    t_front_[i] = jwl_arrival(mat_.jwl, t0, std::hypot(p.x0[2 * i] - detonation[0], p.x0[2 * i + 1] - detonation[1]));
     ramp_[i] = burn_cells * 2 * p.radius[i] / mat_.jwl.D;
     V_[i] = 1;
     E_[i] = mat_.jwl.E0;
@@ -106,7 +106,7 @@ void Charge::set_initial_volumes(const std::vector<Triangle>& tri, const std::ve
 void Charge::pressures(double t, const std::vector<Triangle>& tri, const ParticleSet& p) {
   const JwlParams& j = mat_.jwl;
   const int ne = static_cast<int>(explosive_.size()), np = static_cast<int>(particles_.size());
-  for (int i : particles_) F_[i] = std::max(F_[i], std::clamp((t - t_front_[i]) / ramp_[i], 0.0, 1.0));
+  for (int i : particles_) F_[i] = std::max(F_[i], jwl_burn_fraction(t, t_front_[i], ramp_[i]));
   // Each explosive group: its own relative volume S / S_ref and its pressure F p(V, E) (P25), F and E the means of its particles'. The triangle's own
   // volume, not its particles' mean, is what resists a zig-zag of the particles: with the
   // particles' mean the zig-zag changes no particle's volume and grows freely.
@@ -176,12 +176,7 @@ double Charge::omega_max_sq(int g, const int t[3], const double xe[6]) const {
   // mean energy: the sound speed of the state the next step starts from.
   const double a = cst_gradients(xe).twice_area, V = a / group_a0_[g];
   const double E = (E_[t[0]] + E_[t[1]] + E_[t[2]]) / 3;
-  const double c2 = a > 0 ? jwl_sound_speed_sq(mat_.jwl, mat_.rho, V, E) : 0.0;  // inverted: no pressure
-  // A bulk material of unit density and K = c^2: the element eigenvalue 3 c^2 sum |grad N|^2 is
-  // then that of the products, whose mass share rho0 S0 / 3 and stiffness rho c^2 S scale alike.
-  Material bulk;
-  bulk.rho = 1, bulk.K = c2, bulk.G = 0;
-  return cst_omega_max_sq(xe, bulk);
+  return jwl_omega_max_sq(mat_.jwl, mat_.rho, a > 0 ? V : 0.0, E, xe);  // inverted: no pressure
 }
 
 double Charge::work(const std::vector<Triangle>& tri, const ParticleSet& p) const {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cdem/fem/boundary.hpp"
+#include "cdem/fem/jwl_block.hpp"
 #include "cdem/fem/material.hpp"
 #include "cdem/fem/mesh.hpp"
 #include "cdem/fem/motion.hpp"
@@ -41,6 +42,8 @@ class BlockSolver final : public Solver {
   std::vector<int> side_nodes(int block, const std::string& side, double tol) const;
   // Nodes of `block` inside the box [x0, x1] x [y0, y1].
   std::vector<int> box_nodes(int block, double x0, double y0, double x1, double y1) const;
+  // The programmed burn of a block made of explosive (jwl_block.hpp); required for such a block.
+  void set_burn(int block, const BurnSpec& burn);
   // Lumps masses and builds the node-to-element lists. Called once, after all blocks are added.
   void finalize();
 
@@ -76,6 +79,8 @@ class BlockSolver final : public Solver {
   std::array<double, 2> reaction(const std::vector<int>& nodes) const;
   std::string element_name(int e) const;
   std::string node_name(int n) const;
+  // The explosive state of a block made of explosive, or null.
+  const JwlBlock* jwl(int block) const { return jwl_of_.empty() || jwl_of_[block] < 0 ? nullptr : &jwl_[jwl_of_[block]]; }
 
   // --- state: flat arrays, 2 entries per node where a vector ---
   std::vector<double> x0, x, v;    // reference and current position, velocity v(n-1/2) -> v(n+1/2)
@@ -95,6 +100,10 @@ class BlockSolver final : public Solver {
 
  private:
   std::vector<Block> blocks_;
+  std::vector<BurnSpec> burn_;                // per block (explosive blocks only)
+  std::vector<char> has_burn_;
+  std::vector<JwlBlock> jwl_;                 // the explosive blocks' states
+  std::vector<int> jwl_of_;                   // per block: index into jwl_, or -1
   std::vector<Dashpot> dashpots_;
   std::vector<int> dashpot_of_node_;  // index into dashpots_, or -1
   std::vector<int> node_elem_start_, node_elem_;  // CSR: incidences 3e + corner, in element order

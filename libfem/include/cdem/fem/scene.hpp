@@ -111,8 +111,10 @@ struct ContactSpec {
 // whose centre lies in a disc (or a box) carry the JWL material, detonated by a programmed burn
 // from `detonation` at the material's D, starting at `time`. The burn fraction of a particle rises
 // from 0 to 1 over `burn_cells` particle diameters behind the front.
+// A charge whose body is a block made of explosive is that whole block (jwl_block.hpp): no region.
 struct ChargeSpec {
   std::string body, material;
+  bool whole_block = false;
   bool disc = true;
   double centre[2] = {0, 0}, radius = 0;  // disc
   double box[4] = {0, 0, 0, 0};           // box
