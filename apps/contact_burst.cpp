@@ -84,6 +84,12 @@ int main(int argc, char** argv) {
     run.value("chemical_released_j_per_m", c.released());
     run.value("explosive_work_j_per_m", c.work(ps.group_triangles(), p));
     run.value("gas_energy_j_per_m", c.gas_energy(ps.group_triangles(), p));
+    // The balance (issue 5): the work equals what the rock and the particles hold or lost.
+    const nlohmann::json& l = run.summary().at("energy");
+    run.value("rock_energy_j_per_m", l.at("kinetic").get<double>() + l.at("strain").get<double>() +
+                                         l.at("plastic").get<double>() + l.at("boundary").get<double>() +
+                                         l.at("damping").get<double>());
+    run.value("energy_balance_error", l.at("balance_error").get<double>());
     run.value("burnt_fraction_min", [&] {
       double f = 1;
       for (int i = 0; i < ps.size(); ++i)

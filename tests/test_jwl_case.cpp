@@ -13,8 +13,8 @@ namespace fs = std::filesystem;
 // with depth (P4 > P5 > P6 > 0: the wave spreads and decays, CASES.md E) and is of the paper's
 // order (peaks within a factor 2 of 1369, 931.8, 699.6 MPa); P1, 1 m from the centre, starts
 // moving no earlier than the P wave from the charge's edge can reach it, (1 - 0.15) m / c_p
-// (c_p = 3098 m/s: 0.274 ms), and before 0.6 ms; the products did work on the rock; the run is
-// within its energy guard.
+// (c_p = 3098 m/s: 0.274 ms), and before 0.6 ms; the products did work on the rock, less than
+// they released; the run is within the default energy guard, 5% (measured 1.2%).
 TEST(Cases, ContactBurstQuick) {
   const fs::path out = fs::temp_directory_path() / "cdem_case_contact_burst";
   fs::remove_all(out);
@@ -35,7 +35,9 @@ TEST(Cases, ContactBurstQuick) {
   EXPECT_GE(v("p1_start_ms"), 0.85 / 3098 * 1e3);
   EXPECT_LT(v("p1_start_ms"), 0.6);
   EXPECT_GT(v("explosive_work_j_per_m"), 0.0);
-  EXPECT_LT(s.at("energy").at("balance_error").get<double>(), 0.3);
+  EXPECT_LT(v("explosive_work_j_per_m"), v("chemical_released_j_per_m"));
+  EXPECT_GT(v("gas_energy_j_per_m"), 0.0);
+  EXPECT_LT(s.at("energy").at("balance_error").get<double>(), 0.05);
   EXPECT_GT(v("crater_depth_m"), 0.0);
   EXPECT_GT(v("crater_diameter_m"), 0.0);
 }
