@@ -18,8 +18,9 @@
 // later starts at its particles' mean relative volume (S_ref = S / mean V_p), and keeps its S_ref
 // while it lives. (Taking S_ref from the particles' reference positions gave a triangle born
 // after large motion any V at all: born at V << 1 it carried the cold terms' enormous pressure,
-// energy nobody paid for, and a burst in rock did 20 times its chemical energy of work.) Its corner forces are those of the rock's kernel from that
-// stress, scaled by the group's weight (P14), and go through the same gather as the rock's.
+// energy nobody paid for, and a small burst in rock did 24 times its chemical energy of work:
+// test_jwl.cpp, BurstInRock.) Its corner forces are those of the rock's kernel from that stress,
+// scaled by the group's weight (P14), and go through the same batch and gather as the rock's.
 //
 // dE = -p dV, by construction: each step, each explosive group's energy is debited with exactly
 // the work its corner forces do on its particles in the ledger's pairing,
@@ -65,7 +66,8 @@ class Charge {
          double burn_cells);
 
   // After every rebuild of the force groups (their triangles, canonical corners): each group's
-  // kind, and each charge particle's explosive groups. Pending work (see debit) must be settled first.
+  // kind, each charge particle's explosive groups, each explosive triangle's reference area. The
+  // pending work must have been debited first (debit).
   void classify(const std::vector<Triangle>& tri, const ParticleSet& p);
   // Once, after the first classify: each charge particle's initial volume share V0_p from the
   // groups' weighted areas (`scale` = copies x weight); the particles in no explosive group are
