@@ -269,6 +269,11 @@ DtEstimate ParticleSolver::stable_dt() const {
     if (g >= 0 && (w2 > w2max || !(w2 == w2))) w2max = w2, arg = g;
   DtEstimate best;
   if (arg >= 0) best = {2.0 / std::sqrt(w2max), element_name(group_key_[arg])};
+  if (overlap_.k > 0) {
+    const OverlapOmega o = overlap_omega_max_sq(touching_, p.mass, overlap_.k);
+    if (o.particle >= 0 && 2.0 / std::sqrt(o.omega_sq) < best.dt)
+      best = {2.0 / std::sqrt(o.omega_sq), "overlap springs of " + particle_name(o.particle)};
+  }
   return best;
 }
 
@@ -403,6 +408,10 @@ void ParticleSolver::internal_forces(const StepInfo& s) {
     case MaterialModel::jwl: throw std::logic_error("a particle set's material cannot be jwl (use a charge)");
   }
   if (charge_) charge_->start_work(group_tri_, p, s.dt);
+}
+
+void ParticleSolver::contact_forces(const StepInfo&) {
+  if (overlap_.k > 0) add_overlap_forces(touching_, p.x, p.radius, overlap_, f_con);
 }
 
 void ParticleSolver::boundary_forces(const StepInfo&) {
