@@ -91,6 +91,11 @@ void write_particle_frame(const std::string& path, const ParticleSolver& ps) {
   std::vector<double> area(ps.size());
   for (int i = 0; i < ps.size(); ++i) area[i] = p.mass[i] / ps.material().rho;
   f.push_back(Field{"overlap_pressure", 1, overlap_pressure(ps.touching(), p.x, p.radius, ps.overlap_springs(), area)});
+  if (const Charge* c = ps.charge()) {
+    f.push_back(Field{"burn_fraction", 1, c->burn()});
+    f.push_back(Field{"gas_pressure", 1, c->pressure()});
+    f.push_back(Field{"relative_volume", 1, c->relative_volume()});
+  }
   write_vtu_points(path, p.x, f);
 }
 

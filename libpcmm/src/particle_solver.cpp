@@ -5,6 +5,7 @@
 #include <cstring>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 #include "cdem/fem/constitutive.hpp"
 #include "cdem/fem/cst_kernel.hpp"
@@ -101,11 +102,13 @@ void ParticleSolver::finalize() {
     const int t[3] = {keys[e][0], keys[e][1], keys[e][2]};
     double xe[6];
     gather_corners(p.x.data(), t, xe);
-    const double m3 = mat_.rho * 0.5 * cst_gradients(xe).twice_area * w[e] / 3.0;
+    const bool gas = charge_ && charge_->kind(elem_group_[e]) == GroupKind::explosive;
+    const double m3 = (gas ? charge_->rho0() : mat_.rho) * 0.5 * cst_gradients(xe).twice_area * w[e] / 3.0;
     for (int c = 0; c < 3; ++c) p.mass[t[c]] += m3;
   }
   for (int i = 0; i < n; ++i)
     if (!(p.mass[i] > 0)) p.mass[i] = mat_.rho * std::numbers::pi * p.radius[i] * p.radius[i];
+  if (charge_) charge_->set_initial_volumes(group_tri_, group_scale_, p);
   // Viscous boundaries from the first element system's outer edge.
   if (viscous_.empty()) viscous_.assign(n, 0);
   dashpots_ = particle_dashpots(p, elems_, viscous_, mat_);
@@ -120,6 +123,7 @@ void ParticleSolver::add_viscous(const std::vector<int>& particles) {
 }
 
 void ParticleSolver::update_topology(const StepInfo&) {
+  if (charge_) charge_->debit(group_tri_, p);  // the last step's gas work, before elements die (charge.hpp)
   if (cand_.builds() == 0 || cand_.needs_rebuild(p.x)) cand_.build(p.x, p.radius, delta_, skin_);
   update_contact_lists(cand_, p.x, p.radius, delta_, touching_, contacts_, changes_);
   const bool changed = elems_.update(p.x, p.radius, contacts_, touching_, changes_, rules_, full_);
@@ -191,10 +195,13 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   const int ng = static_cast<int>(group_tri_.size());
   group_stress_next_.resize(ng);
   group_scale_.resize(ng);
-  // A group's force scale: its copies times each copy's weight, 1/N (P14) or the even cover's.
+  if (charge_) charge_->classify(group_tri_, p);
+  // A group's force scale: its copies times each copy's weight, 1/N (P14) or the even cover's; an
+  // inert group of a charge (charge.hpp) has none.
   for (int g = 0; g < ng; ++g)
-    group_scale_[g] = cover_ == CoverRule::even ? group_mult_[g] * even_weight_[group_key_[g]]
-                                                : static_cast<double>(group_mult_[g]) / group_n_[g];
+    group_scale_[g] = charge_ && charge_->kind(g) == GroupKind::inert ? 0.0
+                      : cover_ == CoverRule::even ? group_mult_[g] * even_weight_[group_key_[g]]
+                                                  : static_cast<double>(group_mult_[g]) / group_n_[g];
   // Per chunk of particles, the groups with a corner in it, in group order: its gather. The
   // chunk of a group's smallest corner owns it (writes its stress, counts its plastic work).
   const int nc = (np + kGatherChunk - 1) / kGatherChunk;
@@ -212,7 +219,9 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     int ch[3];
     const int k = chunks_of(group_tri_[g], ch);
     for (int q = 0; q < k; ++q) ++chunk_start_[ch[q] + 1];
-    for (int c = 0; c < 3; ++c) elem_count_[group_tri_[g][c]] += group_mult_[g];
+    // Only rock groups enter the particle means (P15, P16): a charge particle's stress is its rock's.
+    if (!charge_ || charge_->kind(g) == GroupKind::rock)
+      for (int c = 0; c < 3; ++c) elem_count_[group_tri_[g][c]] += group_mult_[g];
   }
   for (int c = 0; c < nc; ++c) chunk_start_[c + 1] += chunk_start_[c];
   chunk_entry_.resize(chunk_start_[nc]);
@@ -246,7 +255,10 @@ DtEstimate ParticleSolver::stable_dt() const {
     for (int g = b; g < e; ++g) {
       double xe[6];
       gather_corners(p.x.data(), group_tri_[g].data(), xe);
-      const double w2 = cst_omega_max_sq(xe, mat_);
+      const GroupKind k = charge_ ? charge_->kind(g) : GroupKind::rock;
+      if (k == GroupKind::inert) continue;  // no force, no frequency
+      const double w2 = k == GroupKind::explosive ? charge_->omega_max_sq(g, group_tri_[g].data(), xe)
+                                                  : cst_omega_max_sq(xe, mat_);
       if (w2 > w2max || !(w2 == w2)) w2max = w2, arg = g;
     }
     best_c[c] = {w2max, arg};
@@ -284,6 +296,11 @@ double ParticleSolver::update_groups(double dt) {
   if (!memory) particle_stress_old_ = p.stress;
   const Stress* pstress = memory ? nullptr : particle_stress_old_.data();
   std::vector<double> plastic_c(nc, 0.0);
+  // A charge's groups (charge.hpp): explosive ones take the stress -p I of their pressure, inert
+  // ones none; neither enters the plastic return nor the particle means.
+  const GroupKind* kind = charge_ ? charge_->kinds().data() : nullptr;
+  const double* gas_p = charge_ ? charge_->group_pressures() : nullptr;
+  Charge* charge = charge_.get();
 #pragma omp parallel
   {
     static thread_local ChunkSums sums;
@@ -315,11 +332,19 @@ double ParticleSolver::update_groups(double dt) {
           bt.scale[l] = group_scale_[g];
         }
         batch_trial(bt, mat_, dt);
+        if (kind)
+          for (int l = 0; l < kLanes; ++l) {
+            const int g = chunk_entry_[q0 + std::min(l, nl - 1)] >> 1;
+            if (kind[g] == GroupKind::rock) continue;
+            const double pr = kind[g] == GroupKind::explosive ? gas_p[g] : 0.0;
+            bt.s[0][l] = -pr, bt.s[1][l] = -pr, bt.s[2][l] = 0, bt.s[3][l] = -pr;
+          }
         if constexpr (M != MaterialModel::elastic) {
           for (int l = 0; l < nl; ++l) {
+            bt.dg[l] = 0;
+            if (kind && kind[chunk_entry_[q0 + l] >> 1] != GroupKind::rock) continue;
             Stress sig{bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
             const Stress trial = sig;
-            bt.dg[l] = 0;
             if (plastic_correction<M>(sig, mat_, &bt.dg[l]) != YieldRegion::elastic && (chunk_entry_[q0 + l] & 1))
               plastic += 0.5 * bt.area2[l] * bt.scale[l] * plastic_work_density(trial, sig, mat_);
             bt.s[0][l] = sig.xx, bt.s[1][l] = sig.yy, bt.s[2][l] = sig.xy, bt.s[3][l] = sig.zz;
@@ -328,14 +353,21 @@ double ParticleSolver::update_groups(double dt) {
         batch_forces(bt);
         for (int l = 0; l < nl; ++l) {
           const int g = chunk_entry_[q0 + l] >> 1;
-          if (chunk_entry_[q0 + l] & 1) group_stress_next_[g] = {bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
+          const bool owner = chunk_entry_[q0 + l] & 1;
+          if (owner) group_stress_next_[g] = {bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
           const int* t = group_tri_[g].data();
           const double mult = group_mult_[g];
+          const bool rock = !kind || kind[g] == GroupKind::rock;
+          if (!rock && owner && kind[g] == GroupKind::explosive) {
+            const double fg[6] = {bt.f[0][l], bt.f[1][l], bt.f[2][l], bt.f[3][l], bt.f[4][l], bt.f[5][l]};
+            charge->set_force(g, fg);
+          }
           for (int c = 0; c < 3; ++c) {
             const int i = t[c] - b0;
             if (i < 0 || i >= nb) continue;
             f[2 * i] += bt.f[2 * c][l];
             f[2 * i + 1] += bt.f[2 * c + 1][l];
+            if (!rock) continue;
             for (int k = 0; k < 4; ++k) sg[4 * i + k] += mult * bt.s[k][l];
             for (int k = 0; k < 3; ++k) de[3 * i + k] += mult * bt.de[k][l];
             if constexpr (M != MaterialModel::elastic) dg[i] += mult * bt.dg[l];
@@ -368,11 +400,14 @@ double ParticleSolver::update_groups(double dt) {
 }
 
 void ParticleSolver::internal_forces(const StepInfo& s) {
+  if (charge_) charge_->pressures(s.t, group_tri_, p);
   switch (mat_.model) {
     case MaterialModel::elastic: plastic_ += update_groups<MaterialModel::elastic>(s.dt); break;
     case MaterialModel::mohr_coulomb: plastic_ += update_groups<MaterialModel::mohr_coulomb>(s.dt); break;
     case MaterialModel::water: plastic_ += update_groups<MaterialModel::water>(s.dt); break;
+    case MaterialModel::jwl: throw std::logic_error("a particle set's material cannot be jwl (use a charge)");
   }
+  if (charge_) charge_->start_work(group_tri_, p, s.dt);
 }
 
 void ParticleSolver::contact_forces(const StepInfo&) {
@@ -411,9 +446,14 @@ std::array<double, 2> ParticleSolver::momentum() const {
 }
 
 void ParticleSolver::add_energy(EnergyLedger& l) const {
-  // Strain energy lives on particles, as every other field: each holds the volume m_p / rho.
+  // Strain energy lives on particles, as every other field: each holds the volume m_p / rho, less
+  // a charge particle's share of the products, rho0 V0_p / rho (charge.hpp).
   double u = 0;
-  for (int i = 0; i < size(); ++i) u += p.mass[i] / mat_.rho * strain_energy_density(p.stress[i], mat_);
+  for (int i = 0; i < size(); ++i) {
+    const double gas = charge_ && charge_->particle(i) ? charge_->rho0() * charge_->initial_volume(i) : 0.0;
+    u += (p.mass[i] - gas) / mat_.rho * strain_energy_density(p.stress[i], mat_);
+  }
+  if (charge_) l.explosive += charge_->work(group_tri_, p);
   l.kinetic += kinetic_energy();
   l.strain += u;
   l.plastic += plastic_;

@@ -112,6 +112,22 @@ struct ContactSpec {
   double depth = 0, skin = 0;  // m; 0: defaults
 };
 
+// An explosive charge in a particle model (METHOD.md 7, CASES.md E): the particles of body `body`
+// whose centre lies in a disc (or a box) carry the JWL material, detonated by a programmed burn
+// from `detonation` at the material's D, starting at `time`. The burn fraction of a particle rises
+// from 0 to 1 over `burn_cells` particle diameters behind the front.
+// A charge whose body is a block made of explosive is that whole block (jwl_block.hpp): no region.
+struct ChargeSpec {
+  std::string body, material;
+  bool whole_block = false;
+  bool disc = true;
+  double centre[2] = {0, 0}, radius = 0;  // disc
+  double box[4] = {0, 0, 0, 0};           // box
+  double detonation[2] = {0, 0};          // default: the disc's centre (the box's)
+  double time = 0;
+  double burn_cells = 3;
+};
+
 struct Scene {
   std::string name, file;
   std::map<std::string, Material> materials;
@@ -128,6 +144,7 @@ struct Scene {
   std::vector<ParticleModelSpec> particle_sets;      // bodies made of particles (body = their name)
   std::vector<WallSpec> walls;
   std::vector<ContactSpec> contacts;
+  std::vector<ChargeSpec> charges;
   int monitor_samples = 2000;  // rows of monitors.csv over the run, at most
   int frames = 20;             // VTK frames over the run
   nlohmann::json resolved;     // every value used, defaults included

@@ -3,12 +3,14 @@
 // lists are refreshed, elements are deleted and created from them, and the elements' deformation
 // forces (the same constant-strain-triangle kernel and materials as the blocks, divided by N)
 // are gathered onto the particles, which then move by the shared central difference update.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "cdem/fem/material.hpp"
 #include "cdem/fem/motion.hpp"
 #include "cdem/fem/solver.hpp"
+#include "cdem/pcmm/charge.hpp"
 #include "cdem/pcmm/contacts.hpp"
 #include "cdem/pcmm/cover.hpp"
 #include "cdem/pcmm/elements.hpp"
@@ -48,6 +50,8 @@ class ParticleSolver final : public Solver {
   // How the superposition weights 1/N are chosen (cover.hpp); the paper's clique rule by default.
   void set_cover_rule(CoverRule c) { cover_ = c; }
   ElementRules& rules() { return rules_; }
+  // An explosive charge among the particles (charge.hpp).
+  void set_charge(std::unique_ptr<Charge> c) { charge_ = std::move(c); }
   // Springs on overlapping pairs (particle_overlap.hpp); none by default.
   void set_overlap_springs(const OverlapSprings& o) { overlap_ = o; }
   const OverlapSprings& overlap_springs() const { return overlap_; }
@@ -86,6 +90,9 @@ class ParticleSolver final : public Solver {
   // Each element's weight 1/N_e under the cover rule (the factor of its mass share and forces).
   std::vector<double> element_weights() const;
   const std::vector<Dashpot>& dashpots() const { return dashpots_; }
+  const Charge* charge() const { return charge_.get(); }
+  // The force groups' triangles (canonical corners), in group order.
+  const std::vector<std::array<int, 3>>& group_triangles() const { return group_tri_; }
 
   // --- state ---
   ParticleSet p;
@@ -123,6 +130,7 @@ class ParticleSolver final : public Solver {
   // corner in it, in group order; and each particle's element count (copies included).
   std::vector<int> chunk_start_, chunk_entry_, elem_count_;
   std::vector<Stress> particle_stress_old_;  // StressMemory::particles only
+  std::unique_ptr<Charge> charge_;
   std::vector<char> viscous_;       // per particle: on a viscous boundary (set-up)
   std::vector<Dashpot> dashpots_;
   std::vector<int> dashpot_of_;     // per particle: index into dashpots_, or -1
