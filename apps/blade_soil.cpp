@@ -310,17 +310,17 @@ int main(int argc, char** argv) {
     }
     std::ofstream csv(opt.out + "/monitors.csv");
     csv.precision(10);
-    csv << "t";
+    csv << "t,step,dt,elements";
     for (const auto& n : probe_name) csv << "," << n << ".uy," << n << ".p";
     csv << ",blade.fx,blade.fy,contacts,soil.kinetic,soil.strain,kinetic,strain,plastic,damping,contact,external_work,"
            "balance_error\n";
     double ratio_max = 0, ratio_sum = 0, p1_peak = -1e300, p1_peak_t = 0, p4_min = 1e300, p4_min_t = 0;
     int ratio_n = 0, max_contacts = 0;
-    auto sample = [&](double t) {
+    auto sample = [&](double t, long step, double dt) {
       EnergyLedger soil_e;
       soil->add_energy(soil_e);
       const EnergyLedger l = sched.ledger();
-      csv << t;
+      csv << t << "," << step << "," << dt << "," << soil->elements().size();
       for (std::size_t k = 0; k < probe.size(); ++k) {
         const int i = probe[k];
         const double uy = soil->p.x[2 * i + 1] - x_geo[2 * i + 1], p = pcmm::particle_value(*soil, i, "p");
@@ -353,12 +353,13 @@ int main(int argc, char** argv) {
     };
     const double sample_dt = t_end / scene.monitor_samples, frame_dt = scene.frames > 0 ? t_end / scene.frames : 0;
     double next_sample = sample_dt, next_frame = frame_dt;
-    sample(0);
+    sample(0, 0, 0);
     if (scene.frames > 0) write_frame(0);
     sched.add_observer([&](const StepInfo& s, const RunResult&) {
       const bool last = s.t >= t_end * (1 - 1e-12);
       if (s.t >= next_sample * (1 - 1e-12) || last) {
-        sample(s.t);
+        sample(s.t, s.step, s.dt);
+        csv.flush();  // a long run can be followed as it goes
         while (next_sample <= s.t * (1 + 1e-12)) next_sample += sample_dt;
       }
       if (scene.frames > 0 && (s.t >= next_frame * (1 - 1e-12) || last)) {
