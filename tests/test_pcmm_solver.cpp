@@ -164,20 +164,24 @@ TEST(PcmmSolver, MassesFromTheInitialElementSystem) {
 }
 
 namespace {
-// A soft column on a fixed base that collapses under its own weight: large deformation, many
-// contacts and elements lost and made. `full` selects the from-scratch element path.
+// The soft Mohr-Coulomb material of the collapsing column below.
+Material soft_soil() {
+  Material m = test::rock(MaterialModel::mohr_coulomb);
+  m.K = bulk_modulus(2e6, 0.3), m.G = shear_modulus(2e6, 0.3), m.rho = 2000;
+  m.C = 2e3, m.T = 0, m.phi_deg = 20;
+  m.finalize();
+  return m;
+}
+
+// A column of 12 x 30 particles on a fixed base under gravity. Of soft_soil() it collapses under
+// its own weight: large deformation, many contacts and elements lost and made. Of rock it only
+// vibrates. `full` selects the from-scratch element path.
 struct Collapse {
   ParticleSolver s;
   Scheduler sch;
-  long element_changes = 0;
-  Collapse(bool full, int threads)
-      : s("column", [] {
-          Material m = test::rock(MaterialModel::mohr_coulomb);
-          m.K = bulk_modulus(2e6, 0.3), m.G = shear_modulus(2e6, 0.3), m.rho = 2000;
-          m.C = 2e3, m.T = 0, m.phi_deg = 20;
-          m.finalize();
-          return m;
-        }(), square(12, 30, 0.05), 0.05, 0.01) {
+  long element_changes = 0, hosts_evaluated = 0, checks_evaluated = 0;
+  Collapse(bool full, int threads, const Material& m = soft_soil(), std::vector<Disc> discs = square(12, 30, 0.05))
+      : s("column", m, std::move(discs), 0.05, 0.01) {
     set_threads(threads);
     s.set_full_rebuild(full);
     s.set_gravity(0, -9.81);
@@ -195,6 +199,8 @@ struct Collapse {
     auto last = s.elements().keys();
     sch.add_observer([&](const StepInfo&, const RunResult&) {
       if (s.elements().keys() != last) ++element_changes, last = s.elements().keys();
+      hosts_evaluated += s.contact_changes().hosts_evaluated;
+      checks_evaluated += s.elements().checks_evaluated();
     });
     sch.run(rc);
     set_threads(0);
@@ -214,7 +220,12 @@ TEST(PcmmSolver, ExactSkipEqualsFullRebuild) {
   skip.run(2000);
   full.run(2000);
   RecordProperty("element_changes", std::to_string(skip.element_changes));
+  RecordProperty("hosts_evaluated_skip_full", std::to_string(skip.hosts_evaluated) + " " + std::to_string(full.hosts_evaluated));
+  RecordProperty("checks_evaluated_skip_full", std::to_string(skip.checks_evaluated) + " " + std::to_string(full.checks_evaluated));
   EXPECT_GT(skip.element_changes, 20);  // the topology really changed
+  // The displacement margins (travel.hpp) left tests unevaluated on the skip path.
+  EXPECT_LT(skip.hosts_evaluated, full.hosts_evaluated);
+  EXPECT_LT(skip.checks_evaluated, full.checks_evaluated);
   EXPECT_EQ(skip.s.elements().keys(), full.s.elements().keys());
   EXPECT_EQ(skip.s.elements().n(), full.s.elements().n());
   EXPECT_TRUE(same_bits(skip.s.p.x, full.s.p.x));
@@ -227,6 +238,31 @@ TEST(PcmmSolver, ExactSkipEqualsFullRebuild) {
   double ytop = 0;
   for (int i = 0; i < skip.s.size(); ++i) ytop = std::max(ytop, skip.s.p.x[2 * i + 1]);
   EXPECT_LT(ytop, 2.95 - 0.1);
+}
+
+// The displacement margins (travel.hpp) where they matter most: an elastic column that only
+// vibrates, on the square lattice and on a random packing. 2000 steps each way, bit for bit; the
+// skip path evaluates under 5% of the deletion checks, and under 5% (lattice) or 20% (random) of
+// the contact rows.
+TEST(PcmmSolver, MarginSkipEqualsFullRebuildOnAVibratingColumn) {
+  for (const bool lattice : {true, false}) {
+    auto discs = [&] { return lattice ? square(12, 30, 0.05) : random_packing(0, 0, 0.6, 1.5, 0.018, 0.03, 3); };
+    Collapse skip(false, 2, test::rock(), discs()), full(true, 2, test::rock(), discs());
+    skip.run(2000);
+    full.run(2000);
+    EXPECT_EQ(skip.s.elements().keys(), full.s.elements().keys());
+    EXPECT_EQ(skip.s.elements().n(), full.s.elements().n());
+    EXPECT_TRUE(same_bits(skip.s.p.x, full.s.p.x));
+    EXPECT_TRUE(same_bits(skip.s.p.v, full.s.p.v));
+    const std::string tag = lattice ? "lattice_" : "random_";
+    RecordProperty(tag + "hosts_evaluated_skip_full", std::to_string(skip.hosts_evaluated) + " " + std::to_string(full.hosts_evaluated));
+    RecordProperty(tag + "checks_evaluated_skip_full", std::to_string(skip.checks_evaluated) + " " + std::to_string(full.checks_evaluated));
+    // Measured: 0 of 720,000 rows and 1276 of 2,552,000 checks on the lattice; 56,552 of 932,000
+    // rows (the pruned rows' decisions lie closer to their thresholds) and 1527 of 2,898,000
+    // checks on the random packing.
+    EXPECT_LT(skip.hosts_evaluated, (lattice ? 0.05 : 0.2) * full.hosts_evaluated);
+    EXPECT_LT(skip.checks_evaluated, 0.05 * full.checks_evaluated);
+  }
 }
 
 // Forces are gathered, not scattered: 1 and 2 threads give the same bits.

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cdem/pcmm/travel.hpp"
+
 namespace cdem::pcmm {
 namespace {
 
@@ -382,9 +384,88 @@ void compact(int n, const int* slots, Offset offset, const int* count, ContactLi
 }
 }  // namespace
 
+namespace {
+// Host i's slack (ContactMargins), from its m candidates and its k touching neighbours nb; `row`
+// holds the `kept` ids of its contact list as evaluated. The pruning is replayed on true angles:
+// every decision it takes must survive the motion, i.e. each gap it looks at stays on its side of
+// 30 degrees, the smallest gap stays the smallest, and the farther neighbour stays the farther.
+// A gap between neighbours at distances >= d_min changes by at most 2 pi u / d_min, a distance by
+// at most 2u. -1 when a decision is a tie, or the replay disagrees with the row.
+double host_slack(int i, const int* cand, int m, const double* x, const double* r, double delta, const Nbr* nb, int k,
+                  const int* row, int kept) {
+  constexpr double pi = 3.14159265358979323846, deg30 = pi / 6;
+  constexpr int kMax = 32;
+  if (k > kMax) return -1;
+  const double xi = x[2 * i], yi = x[2 * i + 1];
+  double u = INFINITY, scale = 0;
+  for (int c = 0; c < m; ++c) {
+    const int j = cand[c];
+    const double dx = x[2 * j] - xi, dy = x[2 * j + 1] - yi, s = r[i] + r[j] + delta;
+    u = std::min(u, 0.5 * std::fabs(std::sqrt(dx * dx + dy * dy) - s));
+    scale = std::max(scale, s);
+  }
+  if (k == 0) return safe_slack(u, scale);
+  double ang[kMax], dist[kMax];
+  int id[kMax];
+  double dmin = INFINITY;
+  for (int q = 0; q < k; ++q) {
+    const double a = std::atan2(nb[q].uy, nb[q].ux), d = std::sqrt(nb[q].d2);
+    int p = q;  // insertion by angle
+    for (; p > 0 && ang[p - 1] > a; --p) ang[p] = ang[p - 1], dist[p] = dist[p - 1], id[p] = id[p - 1];
+    ang[p] = a, dist[p] = d, id[p] = nb[q].id;
+    dmin = std::min(dmin, d);
+  }
+  if (!(dmin > 0)) return -1;
+  u = std::min(u, 0.5 * dmin);
+  const double turn = 2 * pi / dmin;  // the largest change of a gap per unit of u
+  int n = k;
+  auto gap = [&](int q) { return q + 1 == n ? ang[0] - ang[q] + 2 * pi : ang[q + 1] - ang[q]; };
+  while (n > 1) {
+    int best = -1;
+    double g1 = INFINITY, g2 = INFINITY;
+    for (int q = 0; q < n; ++q) {
+      const double g = gap(q);
+      u = std::min(u, std::fabs(g - deg30) / turn);
+      if (g < deg30) {
+        if (g < g1) g2 = g1, g1 = g, best = q;
+        else g2 = std::min(g2, g);
+      }
+    }
+    if (best < 0) break;
+    if (g2 < INFINITY) u = std::min(u, (g2 - g1) / (2 * turn));
+    const int a = best, b = best + 1 == n ? 0 : best + 1;
+    u = std::min(u, 0.25 * std::fabs(dist[a] - dist[b]));
+    const int victim = dist[a] > dist[b] ? a : b;
+    for (int q = victim; q + 1 < n; ++q) ang[q] = ang[q + 1], dist[q] = dist[q + 1], id[q] = id[q + 1];
+    --n;
+  }
+  // The replay must give the row as a cyclic sequence.
+  if (n != kept) return -1;
+  int start = 0;
+  while (start < n && id[start] != row[0]) ++start;
+  for (int q = 0; q < n; ++q)
+    if (start == n || id[(start + q) % n] != row[q]) return -1;
+  return safe_slack(u, scale);
+}
+}  // namespace
+
 void update_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
-                          double delta, ContactLists& touching_lists, ContactLists& contacts, ContactChanges& changes) {
+                          double delta, ContactLists& touching_lists, ContactLists& contacts, ContactChanges& changes,
+                          ContactMargins* margins, double travel) {
   const int n = rows_of(cand, x, r, "update_contact_lists");
+  // The margins hold only for the lists they were taken with, on the same candidates.
+  const bool have_lists = touching_lists.start.size() == static_cast<std::size_t>(n) + 1 &&
+                          contacts.start.size() == static_cast<std::size_t>(n) + 1;
+  if (margins && (margins->candidate_build != cand.builds() || !have_lists || margins->at.size() != static_cast<std::size_t>(n))) {
+    margins->at.assign(n, 0.0);
+    margins->slack.assign(n, -1.0);
+    margins->candidate_build = cand.builds();
+  }
+  double* m_at = margins ? margins->at.data() : nullptr;
+  double* m_slack = margins ? margins->slack.data() : nullptr;
+  static thread_local std::vector<char> skipped_tl;
+  skipped_tl.assign(n, 0);
+  char* skipped = skipped_tl.data();
   const int* cs = cand.start().data();
   const int* ci = cand.index().data();
   const double* xp = x.data();
@@ -404,12 +485,20 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   changes.contacts.resize(n);
   char *tch = changes.touching.data(), *cch = changes.contacts.data();
   bool any_t = false, any_c = false;
-#pragma omp parallel reduction(|| : any_t, any_c)
+  long evaluated = 0;
+#pragma omp parallel reduction(|| : any_t, any_c) reduction(+ : evaluated)
   {
     // Each worker's neighbour buffer, grown to the longest row it has seen and then reused.
     static thread_local std::vector<Nbr> buf;
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
+      if (m_slack && within_slack(travel, m_at[i], m_slack[i])) {
+        skipped[i] = 1, tch[i] = cch[i] = 0;
+        tcount[i] = touching_lists.start[i + 1] - touching_lists.start[i];
+        ccount[i] = contacts.start[i + 1] - contacts.start[i];
+        continue;
+      }
+      ++evaluated;
       const int m = cs[i + 1] - cs[i];
       if (buf.size() < static_cast<std::size_t>(m)) buf.resize(m);
       int* trow = tslots + cs[i];
@@ -417,6 +506,7 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
       const int k = touching_of(i, ci + cs[i], m, xp, rp, delta, buf.data(), trow);
       tcount[i] = k;
       ccount[i] = contacts_of(buf.data(), k, crow);
+      if (m_slack) m_slack[i] = host_slack(i, ci + cs[i], m, xp, rp, delta, buf.data(), k, crow, ccount[i]), m_at[i] = travel;
       tch[i] = !same_row(touching_lists, n, i, trow, k);
       cch[i] = !same_row(contacts, n, i, crow, ccount[i]);
       any_t = any_t || tch[i];
@@ -425,6 +515,18 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   }
   changes.any_touching = any_t;
   changes.any_contacts = any_c;
+  changes.hosts_evaluated = evaluated;
+  // A host that was not evaluated keeps its rows: into its slots, if the lists are rewritten.
+  if (any_t || any_c) {
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i)
+      if (skipped[i]) {
+        std::copy(touching_lists.nbr.begin() + touching_lists.start[i], touching_lists.nbr.begin() + touching_lists.start[i + 1],
+                  tslots + cs[i]);
+        std::copy(contacts.nbr.begin() + contacts.start[i], contacts.nbr.begin() + contacts.start[i + 1],
+                  cslots + static_cast<std::size_t>(i) * kMaxKept);
+      }
+  }
   if (any_t || touching_lists.start.size() != static_cast<std::size_t>(n) + 1)
     compact(n, tslots, [cs](int i) { return static_cast<std::size_t>(cs[i]); }, tcount, touching_lists,
             "update_contact_lists");

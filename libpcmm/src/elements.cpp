@@ -83,6 +83,29 @@ bool conditions_hold(const double* x, const double* r, int a0, int b0, int c0, c
 }
 }  // namespace
 
+// The displacement margin of a triangle that passes P1-P3 (ElementSystem::update).
+double element_slack(const double* x, const double* r, const std::array<int, 3>& k, const ElementRules& rules,
+                     const AngleWindow& w) {
+  constexpr double pi = std::numbers::pi;
+  const int a = k[0], b = k[1], c = k[2];
+  const double abx = x[2 * b] - x[2 * a], aby = x[2 * b + 1] - x[2 * a + 1];
+  const double acx = x[2 * c] - x[2 * a], acy = x[2 * c + 1] - x[2 * a + 1];
+  const double bcx = x[2 * c] - x[2 * b], bcy = x[2 * c + 1] - x[2 * b + 1];
+  const double lab = std::sqrt(abx * abx + aby * aby), lac = std::sqrt(acx * acx + acy * acy),
+               lbc = std::sqrt(bcx * bcx + bcy * bcy);
+  const double sab = r[a] + r[b] + rules.delta, sac = r[a] + r[c] + rules.delta, sbc = r[b] + r[c] + rules.delta;
+  const double lmin = rules.min_edge_factor * (r[a] + r[b] + r[c]) / 3;
+  double u = 0.5 * std::min({sab - lab, sac - lac, sbc - lbc, lab - lmin, lac - lmin, lbc - lmin, lab, lac, lbc});
+  // The cosine's distance to the window (cos(max), cos(min)) at each corner, over the turn bound.
+  auto corner = [&](double dot, double l1, double l2) {
+    const double cs = dot / (l1 * l2);
+    return std::min(w.hi - cs, cs - w.lo) / (pi * (1 / l1 + 1 / l2));
+  };
+  u = std::min({u, corner(abx * acx + aby * acy, lab, lac), corner(-(abx * bcx + aby * bcy), lab, lbc),
+                corner(acx * bcx + acy * bcy, lac, lbc)});
+  return safe_slack(u, std::max({sab, sac, sbc}));
+}
+
 bool element_conditions_hold(const double* x, const double* r, int a, int b, int c, const ElementRules& rules) {
   return conditions_hold(x, r, a, b, c, rules, window(rules));
 }
@@ -189,7 +212,7 @@ void ElementSystem::index_keys(int np) {
 
 bool ElementSystem::update(const std::vector<double>& xs, const std::vector<double>& rs, const ContactLists& contacts,
                            const ContactLists& touching_lists, const ContactChanges& changes, const ElementRules& rules,
-                           bool full) {
+                           bool full, const Travel* travel) {
   // Every loop here runs in parallel over fixed chunks whose results are joined in chunk order,
   // so the element system is the same on any number of threads.
   const double* x = xs.data();
@@ -208,13 +231,26 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   const int ne = static_cast<int>(keys_.size()), nl = static_cast<int>(leader_list_.size());
   std::vector<char>& ok = ok_;
   ok.resize(ne);
+  const bool margins = travel && !full;
+  if (margin_at_.size() != static_cast<std::size_t>(ne)) margin_at_.assign(ne, 0.0), margin_slack_.assign(ne, -1.0);
+  const double now = travel ? travel->total() : 0;
+  double* m_at = margin_at_.data();
+  double* m_slack = margin_slack_.data();
   bool all_ok = true;
-#pragma omp parallel for schedule(static) reduction(&& : all_ok)
+  long evaluated = 0;
+#pragma omp parallel for schedule(static) reduction(&& : all_ok) reduction(+ : evaluated)
   for (int q = 0; q < nl; ++q) {
     const int e = leader_list_[q];
+    if (margins && within_slack(now, m_at[e], m_slack[e])) {
+      ok[e] = 1;
+      continue;
+    }
+    ++evaluated;
     ok[e] = holds(keys_[e]);
     all_ok = all_ok && ok[e];
+    if (margins) m_slack[e] = ok[e] ? element_slack(x, r, keys_[e], rules, w) : -1.0, m_at[e] = now;
   }
+  checks_evaluated_ = evaluated;
 
   // The exact skip, fast path: no contact or touching row changed and no element failed, so
   // nothing can be created except from the gaps that failed last time. When none of those passes
@@ -306,6 +342,13 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
     if (j < old_keys.size() && old_keys[j] == keys_[e]) was[e] = static_cast<int>(j);
   }
   index_keys(np);
+  // The margins follow their elements; a new element has none yet.
+  std::vector<double> at_new(nk, 0.0), slack_new(nk, -1.0);
+  for (int e = 0; e < nk; ++e)
+    if (was[e] >= 0 && static_cast<std::size_t>(was[e]) < margin_at_.size())
+      at_new[e] = margin_at_[was[e]], slack_new[e] = margin_slack_[was[e]];
+  margin_at_ = std::move(at_new);
+  margin_slack_ = std::move(slack_new);
   // N is the triangle's (clique_size is symmetric in its three particles): each leader's is
   // computed, and its copies take it.
   std::vector<int> n_new(nk);

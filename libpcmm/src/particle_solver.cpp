@@ -125,8 +125,10 @@ void ParticleSolver::add_viscous(const std::vector<int>& particles) {
 void ParticleSolver::update_topology(const StepInfo&) {
   if (charge_) charge_->debit(group_tri_, p);  // the last step's gas work, before elements die (charge.hpp)
   if (cand_.builds() == 0 || cand_.needs_rebuild(p.x)) cand_.build(p.x, p.radius, delta_, skin_);
-  update_contact_lists(cand_, p.x, p.radius, delta_, touching_, contacts_, changes_);
-  const bool changed = elems_.update(p.x, p.radius, contacts_, touching_, changes_, rules_, full_);
+  travel_.advance(p.x);
+  update_contact_lists(cand_, p.x, p.radius, delta_, touching_, contacts_, changes_, full_ ? nullptr : &contact_margins_,
+                       travel_.total());
+  const bool changed = elems_.update(p.x, p.radius, contacts_, touching_, changes_, rules_, full_, &travel_);
   // The even cover's weights depend on the element set, the N and the positions when either
   // changed (the full path changes them at the same steps). Copies of a triangle are clipped in
   // their canonical corner order, so they get the same weight to the last bit.

@@ -53,14 +53,36 @@ struct ContactLists {
 struct ContactChanges {
   std::vector<char> touching, contacts;
   bool any_touching = true, any_contacts = true;
+  long hosts_evaluated = 0;  // hosts whose rows were computed (the others were within their margin)
+};
+// Each host's displacement margin (travel.hpp): the travel when its rows were last computed and
+// their slack. Its rows cannot change while no particle has moved by the least of
+//  - half the gap between each candidate's distance and its touching cutoff r_i + r_j + delta;
+//  - the displacement that could change a decision of the 30-degree pruning: a gap crossing 30
+//    degrees, the smallest gap ceasing to be the smallest, the farther neighbour of a pair the
+//    nearer. A neighbour at distance d turns by at most asin(2u / d) <= pi u / d when both ends
+//    move by u, so a gap changes by at most 2 pi u / d_min;
+//  - half the nearest neighbour's distance (where the bound on the turn holds).
+// An exact tie in a decision leaves no margin: such a host is evaluated every step.
+// A neighbour may cross the list's start at -180 degrees meanwhile: the row kept is then the one
+// evaluating would give, rotated. Nothing downstream sees the start of a row: the candidate
+// triangles are its cyclically adjacent pairs, and the pruning does not depend on where the
+// cut falls (except in exact ties, which leave no margin). A lattice has a neighbour on the cut
+// at every host.
+struct ContactMargins {
+  std::vector<double> at, slack;
+  long candidate_build = -1;  // the candidate list the margins were taken on
 };
 // Refreshes both lists of every particle in one pass over its candidates (the rows are those of
 // build_touching_lists and build_contact_lists below), and reports which rows changed. Rows that
 // did not change are not rewritten: when none did, the lists are left exactly as they were, which
 // is what makes a step without contact changes cheap (the element system's exact skip reads the
-// flags instead of comparing rows).
+// flags instead of comparing rows). With `margins`, a host still within its margin at `travel` is
+// not evaluated (its rows are what evaluating them would give), and the margins of the hosts
+// evaluated are renewed; a new candidate list renews them all.
 void update_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
-                          double delta, ContactLists& touching, ContactLists& contacts, ContactChanges& changes);
+                          double delta, ContactLists& touching, ContactLists& contacts, ContactChanges& changes,
+                          ContactMargins* margins = nullptr, double travel = 0);
 void build_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
                          double delta, ContactLists& out);
 // The unpruned touching relation (symmetric), same layout: what the element conditions use.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cdem/pcmm/contacts.hpp"
+#include "cdem/pcmm/travel.hpp"
 
 namespace cdem::pcmm {
 
@@ -47,9 +48,16 @@ class ElementSystem {
   // changed), which gives exactly the same element system (a test proves it). `changes` says which rows of the lists changed
   // since the last update (update_contact_lists gives it); when no row changed, no element fails
   // and no failed gap now passes, the update returns at once and the system is untouched.
+  // With `travel` (travel.hpp), an element within its displacement margin is not checked for
+  // deletion: it still passes. Its margin is the least displacement that could make a condition
+  // fail: half the gap to each touching cutoff and to the P3 length, the turn that could take an
+  // interior angle out of (30, 150) degrees (an edge of length L turns by at most pi u / L, and
+  // the cosine moves by no more than the angle), and half the shortest edge. While the angles stay
+  // in (30, 150) the triangle cannot degenerate, so it cannot turn over either.
   // Returns true if the element set or some N changed.
   bool update(const std::vector<double>& x, const std::vector<double>& r, const ContactLists& contacts,
-              const ContactLists& touching, const ContactChanges& changes, const ElementRules& rules, bool full);
+              const ContactLists& touching, const ContactChanges& changes, const ElementRules& rules, bool full,
+              const Travel* travel = nullptr);
   // The same, finding the changed rows by comparing with copies of the lists of the last call.
   bool update(const std::vector<double>& x, const std::vector<double>& r, const ContactLists& contacts,
               const ContactLists& touching, const ElementRules& rules, bool full);
@@ -66,6 +74,7 @@ class ElementSystem {
   const std::vector<int>& leaders() const { return leader_; }
   int size() const { return static_cast<int>(keys_.size()); }
   long hosts_examined() const { return hosts_examined_; }  // in the last update, for the skip's savings
+  long checks_evaluated() const { return checks_evaluated_; }  // deletion checks in the last update
 
  private:
   int find(int host, int b, int c) const;  // index of key (host, b, c), or -1
@@ -73,9 +82,10 @@ class ElementSystem {
   std::vector<Key> keys_, previous_;
   std::vector<int> n_, leader_, leader_list_, host_start_;
   std::vector<char> ok_;
+  std::vector<double> margin_at_, margin_slack_;  // per element: the deletion check's margin
   ContactLists last_contacts_, last_touching_;
   std::vector<Key> open_gaps_;  // candidate gaps that failed a condition last time, sorted
-  long hosts_examined_ = 0;
+  long hosts_examined_ = 0, checks_evaluated_ = 0;
   bool updated_ = false;
 };
 

@@ -80,6 +80,7 @@ class ParticleSolver final : public Solver {
   const ContactLists& contacts() const { return contacts_; }
   const ContactLists& touching() const { return touching_; }
   const CandidateList& candidates() const { return cand_; }
+  const ContactChanges& contact_changes() const { return changes_; }
   const Material& material() const { return mat_; }
   std::string particle_name(int i) const { return name() + " particle " + std::to_string(i); }
   std::string element_name(int e) const;
@@ -117,6 +118,8 @@ class ParticleSolver final : public Solver {
   CandidateList cand_;
   ContactLists contacts_, touching_;
   ContactChanges changes_;
+  Travel travel_;                   // how far any particle can have moved (travel.hpp)
+  ContactMargins contact_margins_;  // the skip path's only: the full path evaluates every test
   ElementSystem elems_;
   // The force computation works on groups: the copies of one triangle (ElementSystem::leaders)
   // that hold the same stress, computed once and counted mult times. Per group: its corners from
