@@ -84,6 +84,22 @@ TEST(CouplingBroadPhase, GridEqualsBruteForce) {
   }
 }
 
+// A point far from every edge (a particle fallen out of the model) neither changes the rows nor
+// grows the grid: it is clipped to the edges' box, so the cell count stays that of the unit square.
+TEST(CouplingBroadPhase, FarPointDoesNotGrowTheGrid) {
+  std::vector<double> px = {0.5, 0.52, 0.1, -1e4}, reach = {0.05, 0.05}, nx = {0, 0.5, 1, 0.5};
+  std::vector<int> ea = {0}, eb = {1}, pb = {0, 0}, eb_body = {1};
+  const EdgeSearchInput in{&px, &reach, &nx, &ea, &eb, &pb, &eb_body};
+  EdgeCandidates c;
+  c.build(in, 0.01);
+  std::vector<int> s, idx;
+  brute_force_edge_candidates(in, 0.01, s, idx);
+  EXPECT_EQ(c.start(), s);
+  EXPECT_EQ(c.index(), idx);
+  EXPECT_EQ(idx, std::vector<int>{0});  // the near point only
+  EXPECT_LE(c.cells(), 100);  // cells of h = 0.06 over the edge's box grown by h
+}
+
 namespace {
 
 // One particle (radius r) above a fixed block [0, W] x [0, H] meshed with nx x 1 cells, under

@@ -37,15 +37,25 @@ void EdgeCandidates::build(const EdgeSearchInput& in, double skin) {
   ++builds_;
   start_.assign(np + 1, 0);
   index_.clear();
+  cells_ = 0;
   if (np == 0 || ne == 0) return;
   // Cells as large as the longest reach + skin: a point looks in its own cell only, so each edge
   // is entered in every cell its box, grown by that size, overlaps.
   double h = skin;
   for (double r : *in.reach) h = std::max(h, r + skin);
-  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300}, elo_all[2] = {1e300, 1e300}, ehi_all[2] = {-1e300, -1e300};
   for (int p = 0; p < np; ++p)
     for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], x[2 * p + c]), hi[c] = std::max(hi[c], x[2 * p + c]);
-  // Cells beyond the points' box hold nothing a point could look up: clip the grid to it.
+  for (int e = 0; e < ne; ++e)
+    for (const int v : {(*in.edge_a)[e], (*in.edge_b)[e]})
+      for (int c = 0; c < 2; ++c) elo_all[c] = std::min(elo_all[c], nx[2 * v + c]), ehi_all[c] = std::max(ehi_all[c], nx[2 * v + c]);
+  // Cells beyond the points' box hold nothing a point could look up, and a point beyond the edges'
+  // box grown by h has no candidate: clip the grid to both. A point outside it is clamped to a
+  // border cell, whose edges the exact test then rejects. (Clipping to the points' box alone
+  // let one particle that fell 160 m below case D's blade make a 4e6-cell grid, rebuilt every
+  // other step.)
+  for (int c = 0; c < 2; ++c) lo[c] = std::max(lo[c], elo_all[c] - h), hi[c] = std::min(hi[c], ehi_all[c] + h);
+  if (!(lo[0] <= hi[0] && lo[1] <= hi[1])) return;  // no point near any edge
   int n[2];
   for (int c = 0; c < 2; ++c) n[c] = std::max(1, static_cast<int>((hi[c] - lo[c]) / h) + 1);
   while (static_cast<double>(n[0]) * n[1] > 4e6) {  // a few points far apart: coarser cells
@@ -53,6 +63,7 @@ void EdgeCandidates::build(const EdgeSearchInput& in, double skin) {
     for (int c = 0; c < 2; ++c) n[c] = std::max(1, static_cast<int>((hi[c] - lo[c]) / h) + 1);
   }
   auto cell_of = [&](double v, int c) { return std::clamp(static_cast<int>((v - lo[c]) / h), 0, n[c] - 1); };
+  cells_ = static_cast<long>(n[0]) * n[1];
   std::vector<int> cstart(n[0] * n[1] + 1, 0), cedge;
   auto for_cells = [&](int e, auto&& f) {
     const int a = (*in.edge_a)[e], b = (*in.edge_b)[e];

@@ -29,9 +29,11 @@ class EdgeCandidates {
   const std::vector<int>& start() const { return start_; }
   const std::vector<int>& index() const { return index_; }
   long builds() const { return builds_; }
+  long cells() const { return cells_; }  // of the last build's grid
 
  private:
   std::vector<int> start_, index_;
+  long cells_ = 0;
   std::vector<double> point_x_, node_x_;  // positions at the last build
   double skin_ = 0;
   long builds_ = 0;
