@@ -463,8 +463,9 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   }
   double* m_at = margins ? margins->at.data() : nullptr;
   double* m_slack = margins ? margins->slack.data() : nullptr;
+  // Which hosts were within their margin (only with margins: the full path evaluates every host).
   static thread_local std::vector<char> skipped_tl;
-  skipped_tl.assign(n, 0);
+  if (margins) skipped_tl.assign(n, 0);
   char* skipped = skipped_tl.data();
   const int* cs = cand.start().data();
   const int* ci = cand.index().data();
@@ -517,7 +518,7 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   changes.any_contacts = any_c;
   changes.hosts_evaluated = evaluated;
   // A host that was not evaluated keeps its rows: into its slots, if the lists are rewritten.
-  if (any_t || any_c) {
+  if (margins && (any_t || any_c)) {
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i)
       if (skipped[i]) {
