@@ -195,7 +195,13 @@ int main(int argc, char** argv) {
   return case_main([&] {
     // 1. Options and scene: the common scene, and this case's "cutting" section.
     const Overrides ov = take_overrides(argc, argv);
-    const CaseOptions opt = parse_case_options("blade_soil", argc, argv);
+    const CaseOptions opt = parse_case_options(
+        "blade_soil", argc, argv, "",
+        "  --blade MODE         rigid, subcycled or deformable (default: the scene's cutting.mode)\n"
+        "  --substeps N         blade sub-steps per soil step when subcycled (0: from the steel's dt)\n"
+        "  --density-scale S    soil density x S (S >= 1), the added mass reported\n"
+        "  --t-end T            simulated time after the geostatic stage\n"
+        "  --geostatic-t T      the geostatic stage's time limit\n");
     set_threads(opt.threads);
     nlohmann::json j = read_json_file(opt.scene);
     nlohmann::json jc = j.contains("cutting") ? j["cutting"] : nlohmann::json::object();

@@ -8,7 +8,7 @@
 
 int main(int argc, char** argv) {
   return cdem::case_main([&] {
-    cdem::CaseRun run(cdem::parse_case_options("cdem_run", argc, argv));
+    cdem::CaseRun run(cdem::parse_case_options("cdem_run", argc, argv, "gravity_column"));
     run.run();
     run.finish();
   });

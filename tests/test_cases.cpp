@@ -165,3 +165,23 @@ TEST(Cases, ValidateReportsTheCoverOfTheElementSystem) {
   EXPECT_LT(val(s, "coverage_identity_error"), 1e-12);
   EXPECT_EQ(s.at("validation").at("start").at("inverted"), 0);
 }
+
+// Each executable's default scene, as its --help names it, exists: run with no --scene, every
+// case runs (water_blocks and cdem_run once named scenes that were never written).
+TEST(Cases, EveryExecutableDefaultSceneExists) {
+  for (const std::string app : {"cdem_run", "gravity_column", "wave_bar", "uniaxial_compression", "blade_soil",
+                                "water_blocks", "contact_burst"}) {
+    const fs::path help = fs::temp_directory_path() / ("cdem_help_" + app);
+    const std::string cmd = std::string(CDEM_APPS_DIR) + "/" + app + " --help > " + help.string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::ifstream in(help);
+    std::string line, scene;
+    while (std::getline(in, line)) {
+      const auto at = line.find("(default scenes/");
+      const std::size_t skip = std::string("(default ").size();
+      if (at != std::string::npos) scene = line.substr(at + skip, line.find(')', at) - at - skip);
+    }
+    ASSERT_FALSE(scene.empty()) << app << " --help names no default scene";
+    EXPECT_TRUE(fs::exists(fs::path(CDEM_SOURCE_DIR) / scene)) << app << ": default " << scene << " does not exist";
+  }
+}

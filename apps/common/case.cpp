@@ -26,11 +26,13 @@ namespace cdem {
 
 std::string source_dir() { return CDEM_SOURCE_DIR; }
 
-CaseOptions parse_case_options(const std::string& name, int argc, char** argv) {
+CaseOptions parse_case_options(const std::string& name, int argc, char** argv, const std::string& default_scene,
+                               const std::string& own_options) {
   CaseOptions o;
   o.name = name;
   o.out = "out/" + name;
-  o.scene = source_dir() + "/scenes/" + name + ".json";
+  const std::string scene_name = default_scene.empty() ? name : default_scene;
+  o.scene = source_dir() + "/scenes/" + scene_name + ".json";
   auto need = [&](int& i) -> std::string {
     if (i + 1 >= argc) throw InputError(std::string("option ") + argv[i] + " needs a value");
     return argv[++i];
@@ -57,13 +59,14 @@ CaseOptions parse_case_options(const std::string& name, int argc, char** argv) {
       std::cout << "usage: " << name
                 << " [--out DIR] [--scene FILE] [--model fem|regular|cross|random] [--level K] [--threads N] [--quick] [--no-plot] [--validate]\n"
                    "  --out DIR     output folder (default out/" << name << ")\n"
-                   "  --scene FILE  scene file (default scenes/" << name << ".json)\n"
+                   "  --scene FILE  scene file (default scenes/" << scene_name << ".json)\n"
                    "  --model NAME  fem (blocks), or a PCMM particle model of the scene's \"models\"\n"
                    "  --level K     refinement: each level halves the cell size (default 0)\n"
                    "  --threads N   OpenMP threads\n"
                    "  --quick       a short run (the scene's time.quick_t_end), for CI\n"
                    "  --no-plot     do not draw the PNG\n"
-                   "  --validate    check a particle model's elements with CGAL at the start and the end\n";
+                   "  --validate    check a particle model's elements with CGAL at the start and the end\n"
+                << own_options;
       std::exit(0);
     } else {
       throw InputError("unknown option '" + a + "' (see --help)");

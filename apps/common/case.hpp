@@ -28,8 +28,11 @@ struct CaseOptions {
   bool validate = false;  // --validate: check a particle model's element system with CGAL, at the start and the end
 };
 
-// Parses the common options; prints usage and exits on --help; InputError on a bad option.
-CaseOptions parse_case_options(const std::string& name, int argc, char** argv);
+// Parses the common options; prints usage (the common options, then `own_options`, the case's own
+// lines) and exits on --help; InputError on a bad option. The default scene is
+// scenes/<default_scene>.json, scenes/<name>.json when default_scene is empty.
+CaseOptions parse_case_options(const std::string& name, int argc, char** argv, const std::string& default_scene = "",
+                               const std::string& own_options = "");
 
 // The folder of the source tree's scenes/ and scripts/, found next to the executable's build tree.
 std::string source_dir();
