@@ -7,7 +7,8 @@ For each OUT (a water_blocks output folder), against REF_OUT, on the reference's
 the common window: the front's largest difference and its relative L2 difference (of the front's
 advance past the gate); over all blocks, the largest difference of ux and of the rotation, the
 relative L2 difference of ux (every block's ux stacked, against the reference's norm); the time at
-which the first block has moved 1 mm; and each run's steps, dt and wall time from summary.json.
+which the first block has moved 1 mm; and each run's steps, dt and wall time from summary.json (a run without one, still going or
+stopped, is compared on the rows it has written).
 """
 import csv
 import json
@@ -42,8 +43,15 @@ def main():
           "block ux max diff (m) | block ux rel L2 | rotation max diff (deg) | first block moves 1 mm (s) |")
     print("|" + " --- |" * 11)
     for out in [ref_out] + outs:
-        s = json.load(open(os.path.join(out, "summary.json")))
         c = read(out)
+        summary = os.path.join(out, "summary.json")
+        if os.path.exists(summary):
+            s = json.load(open(summary))
+            run = f"{s['values']['water_K_pa']:.4g} | {s['steps']} | {s['dt']:.3g} | {s['wall_s']:.1f}"
+        else:  # a run still going, or stopped: its rows so far
+            water = json.load(open(os.path.join(out, "scene_resolved.json")))["materials"]["water"]
+            run = f"{water['K']:.4g} | to t = {c['t'][-1]:.3g} s, no summary | | "
+
         tmax = min(ref["t"][-1], c["t"][-1])
         t = ref["t"][ref["t"] <= tmax]
         at = lambda d, k: np.interp(t, d["t"], d[k])  # noqa: E731
@@ -53,8 +61,7 @@ def main():
         rot_r = np.concatenate([at(ref, b + ".rot") for b in blocks])
         rot = np.concatenate([at(c, b + ".rot") for b in blocks])
         rel = lambda a, b: np.linalg.norm(a - b) / np.linalg.norm(b) if np.linalg.norm(b) > 0 else float("nan")  # noqa: E731
-        print(f"| {os.path.basename(out.rstrip('/'))} | {s['values']['water_K_pa']:.4g} | {s['steps']} | {s['dt']:.3g} | "
-              f"{s['wall_s']:.1f} | {np.max(np.abs(front - front_r)):.3g} | {rel(front, front_r):.3g} | "
+        print(f"| {os.path.basename(out.rstrip('/'))} | {run} | {np.max(np.abs(front - front_r)):.3g} | {rel(front, front_r):.3g} | "
               f"{np.max(np.abs(ux - ux_r)):.3g} | {rel(ux, ux_r):.3g} | {np.max(np.abs(rot - rot_r)):.3g} | "
               f"{first_move(c, blocks):.4g} |")
     return 0
