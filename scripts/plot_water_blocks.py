@@ -103,15 +103,16 @@ def main():
     blocks = any(any(k.endswith(".rot") for k in read(r)[0]) for _, r in runs)
     fig, axes = plt.subplots(1, 3 if blocks else 1, figsize=(15 if blocks else 6, 4.5), squeeze=False)
     ax = axes[0][0]
+    t_end = min(read(r)[0]["t"][-1] for _, r in runs)  # the shortest run sets the window
     for label, run in runs:
         cols, x_gate, H = read(run)
-        ax.plot(cols["t"], cols["front"], label=f"front, {label}")
+        n = sum(1 for t in cols["t"] if t <= t_end)
+        ax.plot(cols["t"][:n], cols["front"][:n], label=f"front, {label}")
         if blocks:
             for k in cols:
                 if k.endswith(".ux"):
-                    axes[0][1].plot(cols["t"], cols[k], lw=0.8, label=f"{k[:-3]} {label}")
-                    axes[0][2].plot(cols["t"], cols[k[:-3] + ".rot"], lw=0.8)
-    t_end = min(read(r)[0]["t"][-1] for _, r in runs)  # the shortest run sets the window
+                    axes[0][1].plot(cols["t"][:n], cols[k][:n], lw=0.8, label=f"{k[:-3]} {label}")
+                    axes[0][2].plot(cols["t"][:n], cols[k[:-3] + ".rot"][:n], lw=0.8)
     ax.plot([0, t_end], [x_gate, x_gate + 2 * math.sqrt(G * H) * t_end], "k--",
             label="Ritter: $x_{gate} + 2\\sqrt{gH}\\,t$")
     ax.set_xlabel("t (s)")
