@@ -100,7 +100,7 @@ Cutting read_cutting(Params p, const Scene& s) {
 struct Overrides {
   std::string mode;
   int substeps = -1;
-  double density_scale = 0, t_end = 0, geostatic_t = 0;
+  double density_scale = 0, geostatic_t = 0;
 };
 
 Overrides take_overrides(int& argc, char** argv) {
@@ -124,7 +124,6 @@ Overrides take_overrides(int& argc, char** argv) {
         throw InputError("option --blade must be deformable, subcycled or rigid, got '" + o.mode + "'");
     } else if (a == "--substeps") o.substeps = static_cast<int>(number(value(), 0));
     else if (a == "--density-scale") o.density_scale = number(value(), 1);
-    else if (a == "--t-end") o.t_end = number(value(), 1e-12);
     else if (a == "--geostatic-t") o.geostatic_t = number(value(), 1e-12);
     else argv[out++] = argv[i];
   }
@@ -200,7 +199,6 @@ int main(int argc, char** argv) {
         "  --blade MODE         rigid, subcycled or deformable (default: the scene's cutting.mode)\n"
         "  --substeps N         blade sub-steps per soil step when subcycled (0: from the steel's dt)\n"
         "  --density-scale S    soil density x S (S >= 1), the added mass reported\n"
-        "  --t-end T            simulated time after the geostatic stage\n"
         "  --geostatic-t T      the geostatic stage's time limit\n");
     set_threads(opt.threads);
     nlohmann::json j = read_json_file(opt.scene);
@@ -213,7 +211,8 @@ int main(int argc, char** argv) {
     if (ov.substeps >= 0) cut.substeps = ov.substeps;
     if (ov.density_scale > 0) cut.density_scale = ov.density_scale;
     if (ov.geostatic_t > 0) cut.geo_t_max = cut.geo_quick_t_max = ov.geostatic_t;
-    const double t_end = ov.t_end > 0 ? ov.t_end : opt.quick ? std::min(1.0, scene.quick_t_end) : scene.time.t_end;
+    // --t-end counts the cutting stage's time, which starts after the geostatic stage.
+    const double t_end = opt.t_end > 0 ? opt.t_end : opt.quick ? std::min(1.0, scene.quick_t_end) : scene.time.t_end;
     if (opt.quick && t_end > 1.0) throw InputError("--quick runs at most 1 s of simulated time");
 
     // 2. The soil: the particle model, with density scaling (the same weight: rho S, g / S).

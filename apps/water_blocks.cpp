@@ -16,14 +16,12 @@
 //   water_blocks --scene scenes/water_four_columns.json --weakly-compressible --out out/water_four_wc
 //   water_blocks --scene scenes/dam_break.json --quick
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <vector>
 
 #include "case.hpp"
-#include "cdem/fem/errors.hpp"
 
 using namespace cdem;
 
@@ -31,21 +29,14 @@ int main(int argc, char** argv) {
   return case_main([&] {
     // 1. Options: the case's own, then the common ones.
     bool weak = false;
-    double t_end = 0;
     std::vector<char*> args;
     for (int i = 0; i < argc; ++i) {
       if (std::strcmp(argv[i], "--weakly-compressible") == 0) weak = true;
-      else if (std::strcmp(argv[i], "--t-end") == 0) {
-        char* end = nullptr;
-        t_end = i + 1 < argc ? std::strtod(argv[++i], &end) : 0;
-        if (!end || *end || !(t_end > 0)) throw InputError("option --t-end needs a time > 0 (s)");
-      } else args.push_back(argv[i]);
+      else args.push_back(argv[i]);
     }
     CaseOptions opt = parse_case_options("water_blocks", static_cast<int>(args.size()), args.data(), "water_four_columns",
-                                         "  --weakly-compressible  K = rho (10 x 2 sqrt(g H))^2 for the water\n"
-                                         "  --t-end T              stop at T (s) instead of the scene's time.t_end\n");
+                                         "  --weakly-compressible  K = rho (10 x 2 sqrt(g H))^2 for the water\n");
     Scene scene = load_scene(opt.scene);
-    if (t_end > 0) scene.time.t_end = t_end;
 
     // 2. The water column's height, and the weakly compressible bulk modulus K = rho (10 u)^2.
     const ParticleModelSpec& water = scene.particle_sets.at(0);

@@ -9,20 +9,17 @@ push on the blade (fx, fy), of P1-P3's vertical displacement and of P4's bulk st
 against the reference's L2 norm, on the reference's sample times), and the run's wall time,
 steps, dt, the added mass and the kinetic / strain energy ratio from summary.json.
 """
-import csv
 import json
 import os
 import sys
 
 import numpy as np
 
+from csv_columns import read_columns
+
 
 def monitors(out):
-    with open(os.path.join(out, "monitors.csv")) as f:
-        rows = list(csv.reader(f))
-    head = rows[0]
-    data = np.array([r for r in rows[1:] if len(r) == len(head)], dtype=float)
-    return {h: data[:, i] for i, h in enumerate(head)}
+    return read_columns(os.path.join(out, "monitors.csv"))
 
 
 def rel_l2(t_ref, ref, t, x):

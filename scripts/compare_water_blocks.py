@@ -10,20 +10,17 @@ relative L2 difference of ux (every block's ux stacked, against the reference's 
 which the first block has moved 1 mm; and each run's steps, dt and wall time from summary.json (a run without one, still going or
 stopped, is compared on the rows it has written).
 """
-import csv
 import json
 import os
 import sys
 
 import numpy as np
 
+from csv_columns import read_columns
+
 
 def read(out):
-    with open(os.path.join(out, "water_blocks.csv")) as f:
-        rows = list(csv.reader(f))
-    head = rows[0]
-    data = np.array([r for r in rows[1:] if len(r) == len(head)], dtype=float)
-    return {h: data[:, i] for i, h in enumerate(head)}
+    return read_columns(os.path.join(out, "water_blocks.csv"))
 
 
 def first_move(c, blocks, tol=1e-3):

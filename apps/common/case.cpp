@@ -52,17 +52,24 @@ CaseOptions parse_case_options(const std::string& name, int argc, char** argv, c
     else if (a == "--model") o.model = need(i);
     else if (a == "--level") o.level = to_int(a, need(i), 0, 8);
     else if (a == "--threads") o.threads = to_int(a, need(i), 1, 1024);
+    else if (a == "--t-end") {
+      const std::string v = need(i);
+      char* end = nullptr;
+      o.t_end = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end || !(o.t_end > 0)) throw InputError("option --t-end must be a time > 0 (s), got '" + v + "'");
+    }
     else if (a == "--quick") o.quick = true;
     else if (a == "--no-plot") o.plot = false;
     else if (a == "--validate") o.validate = true;
     else if (a == "--help" || a == "-h") {
       std::cout << "usage: " << name
-                << " [--out DIR] [--scene FILE] [--model fem|regular|cross|random] [--level K] [--threads N] [--quick] [--no-plot] [--validate]\n"
+                << " [--out DIR] [--scene FILE] [--model fem|regular|cross|random] [--level K] [--threads N] [--t-end T] [--quick] [--no-plot] [--validate]\n"
                    "  --out DIR     output folder (default out/" << name << ")\n"
                    "  --scene FILE  scene file (default scenes/" << scene_name << ".json)\n"
                    "  --model NAME  fem (blocks), or a PCMM particle model of the scene's \"models\"\n"
                    "  --level K     refinement: each level halves the cell size (default 0)\n"
                    "  --threads N   OpenMP threads\n"
+                   "  --t-end T     stop at T (s) instead of the scene's time.t_end\n"
                    "  --quick       a short run (the scene's time.quick_t_end), for CI\n"
                    "  --no-plot     do not draw the PNG\n"
                    "  --validate    check a particle model's elements with CGAL at the start and the end\n"
@@ -183,7 +190,7 @@ CaseRun::CaseRun(CaseOptions opt, Scene scene) : opt_(std::move(opt)), scene_(st
     monitors_ = std::make_unique<pcmm::ParticleMonitors>(scene_, *particles_);
     scheduler_.add(particles_.get());
   }
-  t_end_ = opt_.quick ? std::min(scene_.quick_t_end, scene_.time.t_end) : scene_.time.t_end;
+  t_end_ = opt_.t_end > 0 ? opt_.t_end : opt_.quick ? std::min(scene_.quick_t_end, scene_.time.t_end) : scene_.time.t_end;
 }
 
 namespace {

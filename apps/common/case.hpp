@@ -26,6 +26,7 @@ struct CaseOptions {
   bool quick = false;  // --quick: a short run for CI
   bool plot = true;    // --no-plot skips the PNG
   bool validate = false;  // --validate: check a particle model's element system with CGAL, at the start and the end
+  double t_end = 0;    // --t-end T: stop at T instead of the scene's time.t_end (0: the scene's)
 };
 
 // Parses the common options; prints usage (the common options, then `own_options`, the case's own
