@@ -9,6 +9,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 add_compile_options(-Wall -Wextra)
+# sqrt need not set errno (nothing reads it), so loops that take square roots can be vectorized.
+# The results do not change.
+add_compile_options(-fno-math-errno)
 option(CDEM_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
 if(CDEM_NATIVE)
   add_compile_options($<$<CONFIG:Release>:-march=native>)

@@ -206,15 +206,26 @@ DtEstimate BlockSolver::stable_dt() const {
 #pragma omp parallel for schedule(static)
     for (int c = 0; c < num_chunks(n); ++c) {
       const int cb = b.elem_begin + c * kChunk, ce = std::min(b.elem_end, cb + kChunk);
-      for (int e = cb; e < ce; ++e) {
-        const auto& t = tri[e];
-        double xe[6];
-      gather_corners(x.data(), t.data(), xe);
-        const JwlBlock* j = jwl(static_cast<int>(&b - blocks_.data()));
-        const double w2 = j ? j->omega_max_sq(e, xe) : cst_omega_max_sq(xe, b.material);
-        if (w2 > w2max[c] || !(w2 == w2)) {
-          w2max[c] = w2;
-          arg[c] = e;
+      const JwlBlock* j = jwl(static_cast<int>(&b - blocks_.data()));
+      // Batches of kCstLanes elements through the lane-wise eigenvalue (a short last batch
+      // repeats its last element), then the elements in order.
+      for (int e0 = cb; e0 < ce; e0 += kCstLanes) {
+        const int nl = std::min(kCstLanes, ce - e0);
+        double xl[6][kCstLanes], w2l[kCstLanes];
+        for (int l = 0; l < kCstLanes; ++l) gather_corner_lanes(x.data(), tri[e0 + std::min(l, nl - 1)].data(), xl, l);
+        if (!j) cst_omega_max_sq_lanes(xl, b.material, w2l);
+        for (int l = 0; l < nl; ++l) {
+          const int e = e0 + l;
+          double w2 = w2l[l];
+          if (j) {
+            double xe[6];
+            gather_corners(x.data(), tri[e].data(), xe);
+            w2 = j->omega_max_sq(e, xe);
+          }
+          if (w2 > w2max[c] || !(w2 == w2)) {
+            w2max[c] = w2;
+            arg[c] = e;
+          }
         }
       }
     }

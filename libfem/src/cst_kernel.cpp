@@ -1,5 +1,7 @@
 #include "cdem/fem/cst_kernel.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <numbers>
 
 namespace cdem {
@@ -27,31 +29,69 @@ GradientSums gradient_sums(const double x[6]) {
 
 }  // namespace
 
-double cst_omega_max_sq(const double x[6], const Material& m) {
-  const auto [sbb, scc, sbc] = gradient_sums(x);
+namespace {
+
+// One value per lane, and a lane mask (all bits set where true): GCC's vector types, so that the
+// Newton iteration, whose lanes stop at different steps, runs as vector code with blends.
+using Lanes = double __attribute__((vector_size(kCstLanes * sizeof(double))));
+using LaneMask = long __attribute__((vector_size(kCstLanes * sizeof(long))));
+
+Lanes to_lanes(const double (&a)[kCstLanes]) {
+  Lanes v;
+  std::memcpy(&v, a, sizeof v);
+  return v;
+}
+
+}  // namespace
+
+void cst_omega_max_sq_lanes(const double (&x)[6][kCstLanes], const Material& m, double (&w2)[kCstLanes]) {
   // The eigenvalues of B^T D B are those of C = (B B^T) D with, for engineering strains,
-  // B B^T = [[sbb, 0, sbc], [0, scc, sbc], [sbc, sbc, sbb + scc]] and
-  // D = [[a, l, 0], [l, a, 0], [0, 0, G]], a = K + 4G/3, l = K - 2G/3. Its characteristic
-  // polynomial x^3 - c2 x^2 + c1 x - c0 has these invariants:
-  const double a = m.K + 4 * m.G / 3, l = m.K - 2 * m.G / 3, G = m.G, s = sbb + scc;
-  const double c2 = s * (a + G);
-  const double c1 = sbb * scc * (a * a - l * l) + G * (a * s * s - 2 * sbc * sbc * (a + l));
-  const double c0 = s * (sbb * scc - sbc * sbc) * (a * a - l * l) * G;
-  // All roots are real, so the Laguerre-Samuelson bound mean + sqrt(2) * deviation (n = 3) lies
-  // above the largest root, and Newton from there descends monotonically onto it: every iterate
-  // is an upper bound, and stopping early only makes dt safer. No trigonometric call, so this can
-  // run every step.
-  const double mean = c2 / 3, var = std::max(0.0, (c2 * c2 - 2 * c1) / 3 - mean * mean);
-  double x0 = std::min(c2, mean + std::sqrt(2 * var));
-  for (int it = 0; it < 20; ++it) {
-    const double p = ((x0 - c2) * x0 + c1) * x0 - c0;
-    const double dp = (3 * x0 - 2 * c2) * x0 + c1;
-    if (!(dp > 0) || !(p > 0)) break;
-    const double step = p / dp;
-    x0 -= step;
-    if (step <= 1e-5 * x0) break;  // the next step would be ~1e-10 x0: converged
+  // B B^T = [[sbb, 0, sbc], [0, scc, sbc], [sbc, sbc, sbb + scc]] (the sums over the corners of
+  // dN/dx dN/dx, dN/dy dN/dy and dN/dx dN/dy) and D = [[a, l, 0], [l, a, 0], [0, 0, G]],
+  // a = K + 4G/3, l = K - 2G/3. Its characteristic polynomial x^3 - c2 x^2 + c1 x - c0 has the
+  // invariants c2, c1, c0 below.
+  const double a = m.K + 4 * m.G / 3, l = m.K - 2 * m.G / 3, G = m.G, aa_ll = a * a - l * l;
+  double c2[kCstLanes], c1[kCstLanes], c0[kCstLanes], start[kCstLanes];
+  for (int k = 0; k < kCstLanes; ++k) {
+    const double xe[6] = {x[0][k], x[1][k], x[2][k], x[3][k], x[4][k], x[5][k]};
+    const CstGradients g = cst_gradients(xe);
+    const double inv2 = 1.0 / (g.twice_area * g.twice_area);
+    const double sbb = (g.b[0] * g.b[0] + g.b[1] * g.b[1] + g.b[2] * g.b[2]) * inv2;
+    const double scc = (g.c[0] * g.c[0] + g.c[1] * g.c[1] + g.c[2] * g.c[2]) * inv2;
+    const double sbc = (g.b[0] * g.c[0] + g.b[1] * g.c[1] + g.b[2] * g.c[2]) * inv2;
+    const double s = sbb + scc;
+    c2[k] = s * (a + G);
+    c1[k] = sbb * scc * aa_ll + G * (a * s * s - 2 * sbc * sbc * (a + l));
+    c0[k] = s * (sbb * scc - sbc * sbc) * aa_ll * G;
+    // All roots are real, so the Laguerre-Samuelson bound mean + sqrt(2) * deviation (n = 3) lies
+    // above the largest root, and Newton from there descends monotonically onto it: every iterate
+    // is an upper bound, and stopping early only makes dt safer. No trigonometric call, so this
+    // can run every step.
+    const double mean = c2[k] / 3, var = std::max(0.0, (c2[k] * c2[k] - 2 * c1[k]) / 3 - mean * mean);
+    start[k] = std::min(c2[k], mean + std::sqrt(2 * var));
   }
-  return 3.0 / m.rho * x0;
+  const Lanes C2 = to_lanes(c2), C1 = to_lanes(c1), C0 = to_lanes(c0);
+  Lanes r = to_lanes(start);
+  LaneMask busy = LaneMask{} - 1;
+  for (int it = 0; it < 20; ++it) {
+    const Lanes p = ((r - C2) * r + C1) * r - C0, dp = (3 * r - 2 * C2) * r + C1;
+    const LaneMask go = busy & (dp > 0) & (p > 0);  // a lane whose step is not downhill stops
+    const Lanes step = p / dp, next = r - step;
+    r = go ? next : r;
+    busy = go & ~(step <= 1e-5 * next);  // the next step would be ~1e-10 x0: converged
+    bool any = false;
+    for (int k = 0; k < kCstLanes; ++k) any = any || busy[k] != 0;
+    if (!any) break;
+  }
+  for (int k = 0; k < kCstLanes; ++k) w2[k] = 3.0 / m.rho * r[k];
+}
+
+double cst_omega_max_sq(const double x[6], const Material& m) {
+  // One element in every lane: the lanes' answers are all the one-element answer.
+  double lanes[6][kCstLanes], w2[kCstLanes];
+  for (int k = 0; k < 6; ++k) std::fill_n(lanes[k], kCstLanes, x[k]);
+  cst_omega_max_sq_lanes(lanes, m, w2);
+  return w2[0];
 }
 
 namespace {

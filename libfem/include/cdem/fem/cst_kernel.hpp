@@ -26,6 +26,20 @@ inline void gather_corners(const double* a, const int t[3], double out[6]) {
   }
 }
 
+// Lanes of the batched kernels: elements are processed kCstLanes at a time, each quantity of the
+// batch in an array over the lanes (one AVX-512 register of doubles), so the compiler's vector
+// loops carry them.
+inline constexpr int kCstLanes = 8;
+
+// The corners' 2-vectors of one element into lane l of a batch: out[k][l] = a[2 t[k/2] + k%2].
+template <int L>
+inline void gather_corner_lanes(const double* a, const int t[3], double (&out)[6][L], int l) {
+  for (int k = 0; k < 3; ++k) {
+    out[2 * k][l] = a[2 * t[k]];
+    out[2 * k + 1][l] = a[2 * t[k] + 1];
+  }
+}
+
 // Shape-function gradients times 2S (edge-normal form of the Gauss formula P6):
 // dN_a/dx = b[a] / 2S, dN_a/dy = c[a] / 2S.
 struct CstGradients {
@@ -96,6 +110,13 @@ inline void cst_forces(const CstGradients& g, double scale, CstResult& r) {
 // so dt = 2/omega is a stable step. omega^2 = (3/rho) * lambda_max(B^T D B), and the nonzero
 // eigenvalues of B^T D B are those of the 3x3 matrix D^(1/2) B B^T D^(1/2).
 double cst_omega_max_sq(const double x[6], const Material& m);
+
+// The same for kCstLanes elements at once, corner coordinates in lanes (x[k][l] is coordinate k
+// of element l), so that a loop over many elements runs as vector code. Each lane takes the steps
+// the one-element Newton iteration would take and stops where it would, so every lane's answer is
+// the one-element answer. (Out of line, in a unit compiled without CGAL's -frounding-math, under
+// which the square root is not vectorized.)
+void cst_omega_max_sq_lanes(const double (&x)[6][kCstLanes], const Material& m, double (&w2)[kCstLanes]);
 // The same eigenvalue from the symmetric form D^(1/2) B B^T D^(1/2) by the trigonometric
 // method: slower, kept as the test's independent check of the fast one.
 double cst_omega_max_sq_reference(const double x[6], const Material& m);
