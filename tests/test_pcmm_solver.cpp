@@ -265,13 +265,23 @@ TEST(PcmmSolver, MarginSkipEqualsFullRebuildOnAVibratingColumn) {
   }
 }
 
-// Forces are gathered, not scattered: 1 and 2 threads give the same bits.
-TEST(PcmmSolver, OneAndTwoThreadsGiveIdenticalResults) {
-  Collapse one(false, 1), two(false, 2);
+// Forces are gathered, not scattered: 1, 2 and 3 threads give the same bits. The column is wide
+// enough (24 x 60 = 1440 particles, three gather blocks of GroupGather::kBlock) that a thread
+// starts inside the set and computes the groups that reach into its first block itself.
+TEST(PcmmSolver, OneTwoAndThreeThreadsGiveIdenticalResults) {
+  ASSERT_GT(24 * 60, 2 * GroupGather::kBlock);
+  Collapse one(false, 1, soft_soil(), square(24, 60, 0.05)), two(false, 2, soft_soil(), square(24, 60, 0.05)),
+      three(false, 3, soft_soil(), square(24, 60, 0.05));
   one.run(500);
   two.run(500);
-  EXPECT_TRUE(same_bits(one.s.p.x, two.s.p.x));
-  EXPECT_TRUE(same_bits(one.s.p.v, two.s.p.v));
+  three.run(500);
+  EXPECT_GT(one.element_changes, 10);  // the collapse changes the element system, and so the gather
+  for (const Collapse* c : {&two, &three}) {
+    EXPECT_TRUE(same_bits(one.s.p.x, c->s.p.x));
+    EXPECT_TRUE(same_bits(one.s.p.v, c->s.p.v));
+    EXPECT_TRUE(same_bits(one.s.p.stress, c->s.p.stress));
+    EXPECT_TRUE(same_bits(one.s.p.strain, c->s.p.strain));
+  }
 }
 
 // Elements come and go, but forces come in balanced sets (each element's corner forces sum to

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <omp.h>
 #include <sstream>
 #include <stdexcept>
 
@@ -28,13 +29,8 @@ Stress particle_mean(const Stress* ps, const int t[3]) {
 
 bool same_bits(const Stress& a, const Stress& b) { return std::memcmp(&a, &b, sizeof(Stress)) == 0; }
 
-// Particles per chunk of the fused element update and gather: fixed (not a function of the thread
-// count, so the sums are the same on any number of threads), and large enough that few groups
-// straddle two chunks (those are computed by both).
-constexpr int kGatherChunk = 4096;
-
 // One batch of groups in lanes (structure of arrays, so that the kernel runs as a vector loop).
-constexpr int kLanes = 8;
+constexpr int kLanes = kCstLanes;
 struct Batch {
   double x[6][kLanes], v[6][kLanes];  // corner positions and velocities
   double s[4][kLanes];                // old stress in, new stress out
@@ -70,14 +66,6 @@ void batch_forces(Batch& __restrict bt) {
     bt.f[3][l] = r.f[3], bt.f[4][l] = r.f[4], bt.f[5][l] = r.f[5];
   }
 }
-
-// Per-particle sums of one chunk's gather: force, stress, strain increment, plastic increment.
-struct ChunkSums {
-  std::vector<double> f, s, de, dg;
-  void zero(int n) {
-    f.assign(2 * n, 0.0), s.assign(4 * n, 0.0), de.assign(3 * n, 0.0), dg.assign(n, 0.0);
-  }
-};
 
 }  // namespace
 
@@ -204,35 +192,13 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     group_scale_[g] = charge_ && charge_->kind(g) == GroupKind::inert ? 0.0
                       : cover_ == CoverRule::even ? group_mult_[g] * even_weight_[group_key_[g]]
                                                   : static_cast<double>(group_mult_[g]) / group_n_[g];
-  // Per chunk of particles, the groups with a corner in it, in group order: its gather. The
-  // chunk of a group's smallest corner owns it (writes its stress, counts its plastic work).
-  const int nc = (np + kGatherChunk - 1) / kGatherChunk;
-  chunk_start_.assign(nc + 1, 0);
+  gather_.build(group_tri_, np);
+  // Each particle's element count (copies included). Only rock groups enter the particle means
+  // (P15, P16): a charge particle's stress is its rock's.
   elem_count_.assign(np, 0);
-  auto chunks_of = [](const std::array<int, 3>& t, int out[3]) {
-    int k = 0;
-    for (int c = 0; c < 3; ++c) {
-      const int ch = t[c] / kGatherChunk;
-      if (std::find(out, out + k, ch) == out + k) out[k++] = ch;
-    }
-    return k;
-  };
-  for (int g = 0; g < ng; ++g) {
-    int ch[3];
-    const int k = chunks_of(group_tri_[g], ch);
-    for (int q = 0; q < k; ++q) ++chunk_start_[ch[q] + 1];
-    // Only rock groups enter the particle means (P15, P16): a charge particle's stress is its rock's.
+  for (int g = 0; g < ng; ++g)
     if (!charge_ || charge_->kind(g) == GroupKind::rock)
       for (int c = 0; c < 3; ++c) elem_count_[group_tri_[g][c]] += group_mult_[g];
-  }
-  for (int c = 0; c < nc; ++c) chunk_start_[c + 1] += chunk_start_[c];
-  chunk_entry_.resize(chunk_start_[nc]);
-  std::vector<int> fill(chunk_start_.begin(), chunk_start_.end() - (nc > 0 ? 1 : 0));
-  for (int g = 0; g < ng; ++g) {
-    int ch[3];
-    const int k = chunks_of(group_tri_[g], ch);
-    for (int q = 0; q < k; ++q) chunk_entry_[fill[ch[q]]++] = 2 * g + (q == 0);  // ch[0]: the smallest corner's
-  }
   grouped_ = true;
 }
 
@@ -254,14 +220,25 @@ DtEstimate ParticleSolver::stable_dt() const {
     const int b = c * kChunk, e = std::min(ng, b + kChunk);
     double w2max = 0;
     int arg = -1;
-    for (int g = b; g < e; ++g) {
-      double xe[6];
-      gather_corners(p.x.data(), group_tri_[g].data(), xe);
-      const GroupKind k = charge_ ? charge_->kind(g) : GroupKind::rock;
-      if (k == GroupKind::inert) continue;  // no force, no frequency
-      const double w2 = k == GroupKind::explosive ? charge_->omega_max_sq(g, group_tri_[g].data(), xe)
-                                                  : cst_omega_max_sq(xe, mat_);
-      if (w2 > w2max || !(w2 == w2)) w2max = w2, arg = g;
+    // Batches of kLanes groups through the lane-wise eigenvalue (a short last batch repeats its
+    // last group), then the groups in order.
+    for (int g0 = b; g0 < e; g0 += kLanes) {
+      const int nl = std::min(kLanes, e - g0);
+      double xl[6][kLanes], w2l[kLanes];
+      for (int l = 0; l < kLanes; ++l) gather_corner_lanes(p.x.data(), group_tri_[g0 + std::min(l, nl - 1)].data(), xl, l);
+      cst_omega_max_sq_lanes(xl, mat_, w2l);
+      for (int l = 0; l < nl; ++l) {
+        const int g = g0 + l;
+        const GroupKind k = charge_ ? charge_->kind(g) : GroupKind::rock;
+        if (k == GroupKind::inert) continue;  // no force, no frequency
+        double w2 = w2l[l];
+        if (k == GroupKind::explosive) {
+          double xe[6];
+          gather_corners(p.x.data(), group_tri_[g].data(), xe);
+          w2 = charge_->omega_max_sq(g, group_tri_[g].data(), xe);
+        }
+        if (w2 > w2max || !(w2 == w2)) w2max = w2, arg = g;
+      }
     }
     best_c[c] = {w2max, arg};
   }
@@ -285,119 +262,123 @@ void ParticleSolver::clear_forces() {
 }
 
 template <MaterialModel M>
-double ParticleSolver::update_groups(double dt) {
-  // Element update (METHOD.md 5) fused with the gather (P15, P16), per chunk of particles: the
-  // chunk's groups are updated in group order and their corner results added, scaled by their
-  // copies, to the chunk's own particles only, so each particle sums its elements in one fixed
-  // order on any number of threads. A group with corners in two chunks is computed by both, to
-  // the same bits, and stored by its owner; old stresses are read from one buffer and new ones
-  // written to the other, so the order of chunks does not matter.
-  const int np = size(), nc = (np + kGatherChunk - 1) / kGatherChunk;
+double ParticleSolver::compute_groups(int q0, int q1, GroupResults& out, bool owner, double dt) {
+  // The element update (METHOD.md 5) of the groups at positions [q0, q1), in batches of kLanes:
+  // gathered into lanes, updated lane by lane in the compiler's vector loops over the inline
+  // kernel (the padding of a short last batch goes through the same code, so a group's bits do not
+  // depend on where it falls), and stored in the ring `out`. The owner of the positions also keeps
+  // the new stresses, the charge's forces and the plastic work.
   const bool memory = memory_ == StressMemory::elements;
-  // P11 as printed reads the particle stresses of the last step: keep them while this step's are written.
-  if (!memory) particle_stress_old_ = p.stress;
   const Stress* pstress = memory ? nullptr : particle_stress_old_.data();
-  std::vector<double> plastic_c(nc, 0.0);
   // A charge's groups (charge.hpp): explosive ones take the stress -p I of their pressure, inert
   // ones none; neither enters the plastic return nor the particle means.
   const GroupKind* kind = charge_ ? charge_->kinds().data() : nullptr;
   const double* gas_p = charge_ ? charge_->group_pressures() : nullptr;
-  Charge* charge = charge_.get();
-#pragma omp parallel
-  {
-    static thread_local ChunkSums sums;
-    Batch bt;  // on the stack, where the vector loops can keep it
-#pragma omp for schedule(static)
-    for (int ch = 0; ch < nc; ++ch) {
-      const int b0 = ch * kGatherChunk, b1 = std::min(np, b0 + kGatherChunk), nb = b1 - b0;
-      sums.zero(nb);
-      double* f = sums.f.data();
-      double* sg = sums.s.data();
-      double* de = sums.de.data();
-      double* dg = sums.dg.data();
-      double plastic = 0;
-      // Batches of kLanes groups: gathered into lanes, updated lane by lane in the compiler's
-      // vector loops over the inline kernel (every group, the padding of a short last batch
-      // included, goes through the same code, so its bits do not depend on where it falls), then
-      // added to the chunk's particles in group order.
-      for (int q0 = chunk_start_[ch]; q0 < chunk_start_[ch + 1]; q0 += kLanes) {
-        const int nl = std::min(kLanes, chunk_start_[ch + 1] - q0);
-        for (int l = 0; l < kLanes; ++l) {
-          const int g = chunk_entry_[q0 + std::min(l, nl - 1)] >> 1;
-          const int* t = group_tri_[g].data();
-          for (int c = 0; c < 3; ++c) {
-            bt.x[2 * c][l] = p.x[2 * t[c]], bt.x[2 * c + 1][l] = p.x[2 * t[c] + 1];
-            bt.v[2 * c][l] = p.v[2 * t[c]], bt.v[2 * c + 1][l] = p.v[2 * t[c] + 1];
-          }
-          const Stress old = memory ? group_stress_[g] : particle_mean(pstress, t);
-          bt.s[0][l] = old.xx, bt.s[1][l] = old.yy, bt.s[2][l] = old.xy, bt.s[3][l] = old.zz;
-          bt.scale[l] = group_scale_[g];
-        }
-        batch_trial(bt, mat_, dt);
-        if (kind)
-          for (int l = 0; l < kLanes; ++l) {
-            const int g = chunk_entry_[q0 + std::min(l, nl - 1)] >> 1;
-            if (kind[g] == GroupKind::rock) continue;
-            const double pr = kind[g] == GroupKind::explosive ? gas_p[g] : 0.0;
-            bt.s[0][l] = -pr, bt.s[1][l] = -pr, bt.s[2][l] = 0, bt.s[3][l] = -pr;
-          }
-        if constexpr (M != MaterialModel::elastic) {
-          for (int l = 0; l < nl; ++l) {
-            bt.dg[l] = 0;
-            if (kind && kind[chunk_entry_[q0 + l] >> 1] != GroupKind::rock) continue;
-            Stress sig{bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
-            const Stress trial = sig;
-            if (plastic_correction<M>(sig, mat_, &bt.dg[l]) != YieldRegion::elastic && (chunk_entry_[q0 + l] & 1))
-              plastic += 0.5 * bt.area2[l] * bt.scale[l] * plastic_work_density(trial, sig, mat_);
-            bt.s[0][l] = sig.xx, bt.s[1][l] = sig.yy, bt.s[2][l] = sig.xy, bt.s[3][l] = sig.zz;
-          }
-        }
-        batch_forces(bt);
-        for (int l = 0; l < nl; ++l) {
-          const int g = chunk_entry_[q0 + l] >> 1;
-          const bool owner = chunk_entry_[q0 + l] & 1;
-          if (owner) group_stress_next_[g] = {bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
-          const int* t = group_tri_[g].data();
-          const double mult = group_mult_[g];
-          const bool rock = !kind || kind[g] == GroupKind::rock;
-          if (!rock && owner && kind[g] == GroupKind::explosive) {
-            const double fg[6] = {bt.f[0][l], bt.f[1][l], bt.f[2][l], bt.f[3][l], bt.f[4][l], bt.f[5][l]};
-            charge->set_force(g, fg);
-          }
-          for (int c = 0; c < 3; ++c) {
-            const int i = t[c] - b0;
-            if (i < 0 || i >= nb) continue;
-            f[2 * i] += bt.f[2 * c][l];
-            f[2 * i + 1] += bt.f[2 * c + 1][l];
-            if (!rock) continue;
-            for (int k = 0; k < 4; ++k) sg[4 * i + k] += mult * bt.s[k][l];
-            for (int k = 0; k < 3; ++k) de[3 * i + k] += mult * bt.de[k][l];
-            if constexpr (M != MaterialModel::elastic) dg[i] += mult * bt.dg[l];
-          }
+  const int* order = gather_.order.data();
+  Batch bt;  // on the stack, where the vector loops can keep it
+  double weight[kLanes], plastic = 0;
+  for (int q = q0; q < q1; q += kLanes) {
+    const int nl = std::min(kLanes, q1 - q);
+    for (int l = 0; l < kLanes; ++l) {
+      const int g = order[q + std::min(l, nl - 1)];
+      const int* t = group_tri_[g].data();
+      gather_corner_lanes(p.x.data(), t, bt.x, l);
+      gather_corner_lanes(p.v.data(), t, bt.v, l);
+      const Stress old = memory ? group_stress_[g] : particle_mean(pstress, t);
+      bt.s[0][l] = old.xx, bt.s[1][l] = old.yy, bt.s[2][l] = old.xy, bt.s[3][l] = old.zz;
+      bt.scale[l] = group_scale_[g];
+      weight[l] = !kind || kind[g] == GroupKind::rock ? group_mult_[g] : 0.0;
+      bt.dg[l] = 0;
+    }
+    batch_trial(bt, mat_, dt);
+    if (kind)
+      for (int l = 0; l < kLanes; ++l) {
+        const int g = order[q + std::min(l, nl - 1)];
+        if (kind[g] == GroupKind::rock) continue;
+        const double pr = kind[g] == GroupKind::explosive ? gas_p[g] : 0.0;
+        bt.s[0][l] = -pr, bt.s[1][l] = -pr, bt.s[2][l] = 0, bt.s[3][l] = -pr;
+      }
+    if constexpr (M != MaterialModel::elastic) {
+      for (int l = 0; l < nl; ++l) {
+        if (kind && kind[order[q + l]] != GroupKind::rock) continue;
+        Stress sig{bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
+        const Stress trial = sig;
+        if (plastic_correction<M>(sig, mat_, &bt.dg[l]) != YieldRegion::elastic && owner)
+          plastic += 0.5 * bt.area2[l] * bt.scale[l] * plastic_work_density(trial, sig, mat_);
+        bt.s[0][l] = sig.xx, bt.s[1][l] = sig.yy, bt.s[2][l] = sig.xy, bt.s[3][l] = sig.zz;
+      }
+    }
+    batch_forces(bt);
+    if (owner)
+      for (int l = 0; l < nl; ++l) {
+        const int g = order[q + l];
+        group_stress_next_[g] = {bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
+        if (kind && kind[g] == GroupKind::explosive) {
+          const double fg[6] = {bt.f[0][l], bt.f[1][l], bt.f[2][l], bt.f[3][l], bt.f[4][l], bt.f[5][l]};
+          charge_->set_force(g, fg);
         }
       }
-      plastic_c[ch] = plastic;
+    for (int l = 0; l < nl; ++l) {
+      double* r = out.at(q + l);
+      for (int k = 0; k < 6; ++k) r[kF0 + k] = bt.f[k][l];
+      for (int k = 0; k < 4; ++k) r[kStress + k] = weight[l] * bt.s[k][l];
+      for (int k = 0; k < 3; ++k) r[kStrain + k] = weight[l] * bt.de[k][l];
+      r[kPlastic] = weight[l] * bt.dg[l];
+    }
+  }
+  return plastic;
+}
+
+template <MaterialModel M>
+double ParticleSolver::update_groups(double dt) {
+  // The element update fused with the gather (P15, P16), block by block of particles (GroupGather):
+  // a block's groups are computed, then each of its particles adds its groups' results in its
+  // fixed order, so the sums are the same on any number of threads.
+  const int np = size(), nb = gather_.num_blocks();
+  // P11 as printed reads the particle stresses of the last step: keep them while this step's are written.
+  if (memory_ != StressMemory::elements) particle_stress_old_ = p.stress;
+  block_plastic_.assign(nb, 0.0);
+#pragma omp parallel
+  {
+    static thread_local GroupResults ring;
+    ring.resize(gather_.ring);
+    const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
+    const int b0 = static_cast<int>(static_cast<long>(nb) * tid / nt);
+    const int b1 = static_cast<int>(static_cast<long>(nb) * (tid + 1) / nt);
+    // The groups owned before this thread's blocks that reach into them: computed here too, to
+    // the same bits (their owner keeps its own).
+    if (b0 < b1) compute_groups<M>(gather_.reach_start[b0], gather_.block_start[b0], ring, false, dt);
+    for (int b = b0; b < b1; ++b) {
+      block_plastic_[b] = compute_groups<M>(gather_.block_start[b], gather_.block_start[b + 1], ring, true, dt);
       // The particles: forces (already divided by N), and stress and strain as the means over
       // the particle's elements (P15, P16). A particle with no element keeps its stress if it
       // has contacts, and is stress-free if it has none (METHOD.md 5, Open).
-      for (int i = 0; i < nb; ++i) {
-        const int pi = b0 + i, m = elem_count_[pi];
-        f_int[2 * pi] = f[2 * i];
-        f_int[2 * pi + 1] = f[2 * i + 1];
-        if (m > 0) {
+      for (int i = b * GroupGather::kBlock, ie = std::min(np, i + GroupGather::kBlock); i < ie; ++i) {
+        double sum[kQuantities] = {};
+        double f[2] = {0, 0};
+        for (int k = gather_.entry_start[i]; k < gather_.entry_start[i + 1]; ++k) {
+          const int q = gather_.entry[k] >> 2, c = gather_.entry[k] & 3;
+          const double* r = ring.at(q);
+          f[0] += r[kF0 + 2 * c];
+          f[1] += r[kF0 + 2 * c + 1];
+          for (int m = kStress; m < kQuantities; ++m) sum[m] += r[m];
+        }
+        f_int[2 * i] = f[0];
+        f_int[2 * i + 1] = f[1];
+        if (const int m = elem_count_[i]; m > 0) {
           const double inv = 1.0 / m;
-          p.stress[pi] = {sg[4 * i] * inv, sg[4 * i + 1] * inv, sg[4 * i + 2] * inv, sg[4 * i + 3] * inv};
-          for (int k = 0; k < 3; ++k) p.strain[pi][k] += de[3 * i + k] * inv;
-          if constexpr (M != MaterialModel::elastic) p.plastic_strain[pi] += dg[i] * inv;
-        } else if (touching_.start[pi + 1] == touching_.start[pi]) {
-          p.stress[pi] = Stress{};
+          p.stress[i] = {sum[kStress] * inv, sum[kStress + 1] * inv, sum[kStress + 2] * inv, sum[kStress + 3] * inv};
+          for (int k = 0; k < 3; ++k) p.strain[i][k] += sum[kStrain + k] * inv;
+          if constexpr (M != MaterialModel::elastic) p.plastic_strain[i] += sum[kPlastic] * inv;
+        } else if (touching_.start[i + 1] == touching_.start[i]) {
+          p.stress[i] = Stress{};
         }
       }
     }
   }
   group_stress_.swap(group_stress_next_);
   double plastic = 0;
-  for (double w : plastic_c) plastic += w;
+  for (double w : block_plastic_) plastic += w;
   return plastic;
 }
 

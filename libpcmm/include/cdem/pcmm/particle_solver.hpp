@@ -14,6 +14,7 @@
 #include "cdem/pcmm/contacts.hpp"
 #include "cdem/pcmm/cover.hpp"
 #include "cdem/pcmm/elements.hpp"
+#include "cdem/pcmm/group_gather.hpp"
 #include "cdem/pcmm/particle_overlap.hpp"
 #include "cdem/pcmm/particles.hpp"
 
@@ -104,6 +105,8 @@ class ParticleSolver final : public Solver {
   void rebuild_groups(const std::vector<ElementSystem::Key>& old_keys);
   template <MaterialModel M>
   double update_groups(double dt);
+  template <MaterialModel M>
+  double compute_groups(int q0, int q1, GroupResults& out, bool owner, double dt);
   std::string name_;
   Material mat_;
   double delta_, skin_;
@@ -129,9 +132,9 @@ class ParticleSolver final : public Solver {
   std::vector<double> group_scale_;  // mult / N: the force scale of the group (P14, times its copies)
   std::vector<Stress> group_stress_, group_stress_next_;
   std::vector<int> elem_group_;  // the group of each element
-  // Per chunk of particles (kGatherChunk), entries 2 g + (1 if the chunk owns g) of the groups with a
-  // corner in it, in group order; and each particle's element count (copies included).
-  std::vector<int> chunk_start_, chunk_entry_, elem_count_;
+  GroupGather gather_;                // how the groups' results reach the particles
+  std::vector<double> block_plastic_; // plastic work per block, added in block order
+  std::vector<int> elem_count_;       // per particle: its rock elements (copies included)
   std::vector<Stress> particle_stress_old_;  // StressMemory::particles only
   std::unique_ptr<Charge> charge_;
   std::vector<char> viscous_;       // per particle: on a viscous boundary (set-up)
