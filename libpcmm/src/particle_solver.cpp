@@ -144,7 +144,8 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   // triangle with those very bits (its copies made at the same step), or opens one. So the groups
   // depend only on the history of the element set, not on when they were rebuilt, and rebuilding
   // every step (the full path) gives the same groups, in the same order, as rebuilding on change.
-  // Groups are numbered in the order of their first element; `next` chains one triangle's groups.
+  // Groups are numbered in the order of their first element (then by their smallest corner,
+  // order_groups_by_owner); `next` chains one triangle's groups.
   const std::vector<int> old_group = std::move(elem_group_);
   const std::vector<Stress> old_stress = std::move(group_stress_);
   group_tri_.clear(), group_mult_.clear(), group_n_.clear(), group_key_.clear(), group_stress_.clear();
@@ -182,6 +183,7 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     ++group_mult_[g];
     elem_group_[e] = g;
   }
+  order_groups_by_owner();
   const int ng = static_cast<int>(group_tri_.size());
   group_stress_next_.resize(ng);
   group_scale_.resize(ng);
@@ -200,6 +202,23 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     if (!charge_ || charge_->kind(g) == GroupKind::rock)
       for (int c = 0; c < 3; ++c) elem_count_[group_tri_[g][c]] += group_mult_[g];
   grouped_ = true;
+}
+
+void ParticleSolver::order_groups_by_owner() {
+  // Groups renumbered by their smallest corner, ties kept in order, as the gather takes them
+  // (GroupGather): the force loop then walks every group array in order. Only the numbering
+  // changes, the same way on every path, so the groups are still the same on every path.
+  const int ng = static_cast<int>(group_tri_.size()), np = size();
+  std::vector<int> at(np + 1, 0), old_of(ng), new_of(ng);
+  for (const auto& t : group_tri_) ++at[t[0] + 1];
+  for (int i = 0; i < np; ++i) at[i + 1] += at[i];
+  for (int g = 0; g < ng; ++g) new_of[g] = at[group_tri_[g][0]]++, old_of[new_of[g]] = g;
+  auto permute = [&](auto& a) {
+    auto b = a;
+    for (int g = 0; g < ng; ++g) a[g] = b[old_of[g]];
+  };
+  permute(group_tri_), permute(group_mult_), permute(group_n_), permute(group_key_), permute(group_stress_);
+  for (int& g : elem_group_) g = new_of[g];
 }
 
 std::vector<Stress> ParticleSolver::element_stress() const {
@@ -262,11 +281,11 @@ void ParticleSolver::clear_forces() {
 }
 
 template <MaterialModel M>
-double ParticleSolver::compute_groups(int q0, int q1, GroupResults& out, bool owner, double dt) {
-  // The element update (METHOD.md 5) of the groups at positions [q0, q1), in batches of kLanes:
+double ParticleSolver::compute_groups(int g0, int g1, GroupResults& out, bool owner, double dt) {
+  // The element update (METHOD.md 5) of the groups [g0, g1), in batches of kLanes:
   // gathered into lanes, updated lane by lane in the compiler's vector loops over the inline
   // kernel (the padding of a short last batch goes through the same code, so a group's bits do not
-  // depend on where it falls), and stored in the ring `out`. The owner of the positions also keeps
+  // depend on where it falls), and stored in the ring `out`. The groups' owner also keeps
   // the new stresses, the charge's forces and the plastic work.
   const bool memory = memory_ == StressMemory::elements;
   const Stress* pstress = memory ? nullptr : particle_stress_old_.data();
@@ -274,13 +293,12 @@ double ParticleSolver::compute_groups(int q0, int q1, GroupResults& out, bool ow
   // ones none; neither enters the plastic return nor the particle means.
   const GroupKind* kind = charge_ ? charge_->kinds().data() : nullptr;
   const double* gas_p = charge_ ? charge_->group_pressures() : nullptr;
-  const int* order = gather_.order.data();
   Batch bt;  // on the stack, where the vector loops can keep it
   double weight[kLanes], plastic = 0;
-  for (int q = q0; q < q1; q += kLanes) {
-    const int nl = std::min(kLanes, q1 - q);
+  for (int gb = g0; gb < g1; gb += kLanes) {
+    const int nl = std::min(kLanes, g1 - gb);
     for (int l = 0; l < kLanes; ++l) {
-      const int g = order[q + std::min(l, nl - 1)];
+      const int g = gb + std::min(l, nl - 1);
       const int* t = group_tri_[g].data();
       gather_corner_lanes(p.x.data(), t, bt.x, l);
       gather_corner_lanes(p.v.data(), t, bt.v, l);
@@ -293,14 +311,14 @@ double ParticleSolver::compute_groups(int q0, int q1, GroupResults& out, bool ow
     batch_trial(bt, mat_, dt);
     if (kind)
       for (int l = 0; l < kLanes; ++l) {
-        const int g = order[q + std::min(l, nl - 1)];
+        const int g = gb + std::min(l, nl - 1);
         if (kind[g] == GroupKind::rock) continue;
         const double pr = kind[g] == GroupKind::explosive ? gas_p[g] : 0.0;
         bt.s[0][l] = -pr, bt.s[1][l] = -pr, bt.s[2][l] = 0, bt.s[3][l] = -pr;
       }
     if constexpr (M != MaterialModel::elastic) {
       for (int l = 0; l < nl; ++l) {
-        if (kind && kind[order[q + l]] != GroupKind::rock) continue;
+        if (kind && kind[gb + l] != GroupKind::rock) continue;
         Stress sig{bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
         const Stress trial = sig;
         if (plastic_correction<M>(sig, mat_, &bt.dg[l]) != YieldRegion::elastic && owner)
@@ -311,7 +329,7 @@ double ParticleSolver::compute_groups(int q0, int q1, GroupResults& out, bool ow
     batch_forces(bt);
     if (owner)
       for (int l = 0; l < nl; ++l) {
-        const int g = order[q + l];
+        const int g = gb + l;
         group_stress_next_[g] = {bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
         if (kind && kind[g] == GroupKind::explosive) {
           const double fg[6] = {bt.f[0][l], bt.f[1][l], bt.f[2][l], bt.f[3][l], bt.f[4][l], bt.f[5][l]};
@@ -319,7 +337,7 @@ double ParticleSolver::compute_groups(int q0, int q1, GroupResults& out, bool ow
         }
       }
     for (int l = 0; l < nl; ++l) {
-      double* r = out.at(q + l);
+      double* r = out.at(gb + l);
       for (int k = 0; k < 6; ++k) r[kF0 + k] = bt.f[k][l];
       for (int k = 0; k < 4; ++k) r[kStress + k] = weight[l] * bt.s[k][l];
       for (int k = 0; k < 3; ++k) r[kStrain + k] = weight[l] * bt.de[k][l];
@@ -357,8 +375,8 @@ double ParticleSolver::update_groups(double dt) {
         double sum[kQuantities] = {};
         double f[2] = {0, 0};
         for (int k = gather_.entry_start[i]; k < gather_.entry_start[i + 1]; ++k) {
-          const int q = gather_.entry[k] >> 2, c = gather_.entry[k] & 3;
-          const double* r = ring.at(q);
+          const int g = gather_.entry[k] >> 2, c = gather_.entry[k] & 3;
+          const double* r = ring.at(g);
           f[0] += r[kF0 + 2 * c];
           f[1] += r[kF0 + 2 * c + 1];
           for (int m = kStress; m < kQuantities; ++m) sum[m] += r[m];

@@ -103,10 +103,11 @@ class ParticleSolver final : public Solver {
 
  private:
   void rebuild_groups(const std::vector<ElementSystem::Key>& old_keys);
+  void order_groups_by_owner();
   template <MaterialModel M>
   double update_groups(double dt);
   template <MaterialModel M>
-  double compute_groups(int q0, int q1, GroupResults& out, bool owner, double dt);
+  double compute_groups(int g0, int g1, GroupResults& out, bool owner, double dt);
   std::string name_;
   Material mat_;
   double delta_, skin_;
