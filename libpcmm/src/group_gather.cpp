@@ -1,41 +1,69 @@
 #include "cdem/pcmm/group_gather.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
 namespace cdem::pcmm {
 
-void GroupGather::build(const std::vector<std::array<int, 3>>& tri, int np) {
-  const int ng = static_cast<int>(tri.size()), nb = (np + kBlock - 1) / kBlock;
+void GroupGather::set_order(const std::vector<double>& x, const std::vector<double>& radius) {
+  const int np = static_cast<int>(radius.size());
+  rank.resize(np), particle_at.resize(np);
+  std::iota(particle_at.begin(), particle_at.end(), 0);
+  if (np > 0) {
+    double lo[2] = {x[0], x[1]}, hi[2] = {x[0], x[1]};
+    for (int i = 0; i < np; ++i)
+      for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], x[2 * i + c]), hi[c] = std::max(hi[c], x[2 * i + c]);
+    // Strips across the longer side (a square body: rows), one median diameter thick, a lattice's
+    // rows in their middles (not on their edges, where round-off would split them).
+    const int across = hi[0] - lo[0] > hi[1] - lo[1] ? 0 : 1, along = 1 - across;
+    std::vector<double> r(radius);
+    std::nth_element(r.begin(), r.begin() + np / 2, r.end());
+    const double thick = r[np / 2] > 0 ? 2 * r[np / 2] : 1.0;
+    std::vector<long> strip(np);
+    for (int i = 0; i < np; ++i) strip[i] = std::lround(std::floor((x[2 * i + across] - lo[across]) / thick + 0.5));
+    std::sort(particle_at.begin(), particle_at.end(), [&](int a, int b) {
+      if (strip[a] != strip[b]) return strip[a] < strip[b];
+      if (x[2 * a + along] != x[2 * b + along]) return x[2 * a + along] < x[2 * b + along];
+      return a < b;
+    });
+  }
+  for (int k = 0; k < np; ++k) rank[particle_at[k]] = k;
+}
+
+void GroupGather::build(const std::vector<std::array<int, 3>>& tri) {
+  const int ng = static_cast<int>(tri.size()), np = static_cast<int>(rank.size());
+  const int nb = (np + kBlock - 1) / kBlock;
+  std::vector<int> own(ng);
+  for (int g = 0; g < ng; ++g) own[g] = owner(tri[g]);
   for (int g = 1; g < ng; ++g)
-    if (tri[g][0] < tri[g - 1][0])
-      throw std::logic_error("GroupGather: group " + std::to_string(g) + " is not in order of its smallest corner");
+    if (own[g] < own[g - 1])
+      throw std::logic_error("GroupGather: group " + std::to_string(g) + " is not in order of its owner");
   // Blocks: the first group owned by each (a search over the sorted owners).
   block_start.resize(nb + 1);
   for (int b = 0; b <= nb; ++b)
-    block_start[b] = static_cast<int>(
-        std::lower_bound(tri.begin(), tri.end(), b * kBlock, [](const auto& t, int i) { return t[0] < i; }) -
-        tri.begin());
+    block_start[b] = static_cast<int>(std::lower_bound(own.begin(), own.end(), b * kBlock) - own.begin());
   // The first group owned before each block with a corner in it or beyond (groups ascend, so the
   // first one met is the least), and the ring that holds any block's reach.
   reach_start.assign(block_start.begin(), block_start.end());
   for (int g = 0; g < ng; ++g) {
-    const int last = std::max(tri[g][1], tri[g][2]) / kBlock;
-    for (int b = tri[g][0] / kBlock + 1; b <= last; ++b) reach_start[b] = std::min(reach_start[b], g);
+    const int last = std::max(rank[tri[g][0]], std::max(rank[tri[g][1]], rank[tri[g][2]])) / kBlock;
+    for (int b = own[g] / kBlock + 1; b <= last; ++b) reach_start[b] = std::min(reach_start[b], g);
   }
   int reach = 8;
   for (int b = 0; b < nb; ++b) reach = std::max(reach, block_start[b + 1] - reach_start[b]);
   for (ring = 8; ring < reach; ring *= 2) {}
-  // Each particle's entries, ascending.
+  // Each place's entries, ascending.
   entry_start.assign(np + 1, 0);
   for (const auto& t : tri)
-    for (int c = 0; c < 3; ++c) ++entry_start[t[c] + 1];
-  for (int i = 0; i < np; ++i) entry_start[i + 1] += entry_start[i];
+    for (int c = 0; c < 3; ++c) ++entry_start[rank[t[c]] + 1];
+  for (int k = 0; k < np; ++k) entry_start[k + 1] += entry_start[k];
   entry.resize(entry_start[np]);
   std::vector<int> fill(entry_start.begin(), entry_start.end() - 1);
   for (int g = 0; g < ng; ++g)
-    for (int c = 0; c < 3; ++c) entry[fill[tri[g][c]]++] = 4 * g + c;
+    for (int c = 0; c < 3; ++c) entry[fill[rank[tri[g][c]]]++] = 4 * g + c;
 }
 
 }  // namespace cdem::pcmm

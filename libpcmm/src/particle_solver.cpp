@@ -81,6 +81,7 @@ ParticleSolver::ParticleSolver(std::string name, const Material& material, const
 void ParticleSolver::finalize() {
   const int n = size();
   for (auto* a : {&f_int, &f_ext, &f_con, &f_bnd, &reaction_f}) a->assign(2 * n, 0.0);
+  gather_.set_order(p.x, p.radius);
   update_topology(StepInfo{});
   // Masses from the initial element system (P5), never changed afterwards.
   std::fill(p.mass.begin(), p.mass.end(), 0.0);
@@ -194,7 +195,7 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     group_scale_[g] = charge_ && charge_->kind(g) == GroupKind::inert ? 0.0
                       : cover_ == CoverRule::even ? group_mult_[g] * even_weight_[group_key_[g]]
                                                   : static_cast<double>(group_mult_[g]) / group_n_[g];
-  gather_.build(group_tri_, np);
+  gather_.build(group_tri_);
   // Each particle's element count (copies included). Only rock groups enter the particle means
   // (P15, P16): a charge particle's stress is its rock's.
   elem_count_.assign(np, 0);
@@ -205,14 +206,14 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
 }
 
 void ParticleSolver::order_groups_by_owner() {
-  // Groups renumbered by their smallest corner, ties kept in order, as the gather takes them
-  // (GroupGather): the force loop then walks every group array in order. Only the numbering
-  // changes, the same way on every path, so the groups are still the same on every path.
+  // Groups renumbered by their owner in the gather's order, ties kept in order (GroupGather): the
+  // force loop then walks every group array in order. Only the numbering changes, the same way on
+  // every path, so the groups are still the same on every path.
   const int ng = static_cast<int>(group_tri_.size()), np = size();
-  std::vector<int> at(np + 1, 0), old_of(ng), new_of(ng);
-  for (const auto& t : group_tri_) ++at[t[0] + 1];
+  std::vector<int> at(np + 1, 0), old_of(ng), new_of(ng), own(ng);
+  for (int g = 0; g < ng; ++g) own[g] = gather_.owner(group_tri_[g]), ++at[own[g] + 1];
   for (int i = 0; i < np; ++i) at[i + 1] += at[i];
-  for (int g = 0; g < ng; ++g) new_of[g] = at[group_tri_[g][0]]++, old_of[new_of[g]] = g;
+  for (int g = 0; g < ng; ++g) new_of[g] = at[own[g]]++, old_of[new_of[g]] = g;
   auto permute = [&](auto& a) {
     auto b = a;
     for (int g = 0; g < ng; ++g) a[g] = b[old_of[g]];
@@ -371,10 +372,11 @@ double ParticleSolver::update_groups(double dt) {
       // The particles: forces (already divided by N), and stress and strain as the means over
       // the particle's elements (P15, P16). A particle with no element keeps its stress if it
       // has contacts, and is stress-free if it has none (METHOD.md 5, Open).
-      for (int i = b * GroupGather::kBlock, ie = std::min(np, i + GroupGather::kBlock); i < ie; ++i) {
+      for (int at = b * GroupGather::kBlock, end = std::min(np, at + GroupGather::kBlock); at < end; ++at) {
+        const int i = gather_.particle_at[at];
         double sum[kQuantities] = {};
         double f[2] = {0, 0};
-        for (int k = gather_.entry_start[i]; k < gather_.entry_start[i + 1]; ++k) {
+        for (int k = gather_.entry_start[at]; k < gather_.entry_start[at + 1]; ++k) {
           const int g = gather_.entry[k] >> 2, c = gather_.entry[k] & 3;
           const double* r = ring.at(g);
           f[0] += r[kF0 + 2 * c];

@@ -1,12 +1,21 @@
 #pragma once
 // How the force groups' results reach their particles (P14-P16): gathered, never scattered.
-// Groups come numbered by their smallest corner (their owner), so a particle's groups are all
-// owned by it or by particles before it, and a block of particles is complete once the groups it
-// owns are computed. The step computes a block's groups, then each particle of the block adds the
-// results of its groups in one fixed order (ascending), storing nothing into another particle: the
-// sums are the same on any number of threads. A thread that starts at block b also computes the
-// groups owned before b that reach into it, so no thread reads what another writes. Results live
-// in a ring per thread, large enough for the groups any one block reads, so they stay in cache.
+//
+// The gather takes the particles in bands (set_order): strips across the body's longer side, a
+// particle diameter thick, each walked along the strip, so that a group's corners are close in
+// that order whatever order the particles were made in (a random packing starts with its
+// boundary ring). A group's owner is its corner that comes first; groups come numbered by owner,
+// so a particle's groups are all owned by it or by particles before it, and a block of particles
+// is complete once the groups it owns are computed. The step computes a block's groups, then each
+// particle of the block adds the results of its groups in one fixed order (ascending), storing
+// nothing into another particle: the sums are the same on any number of threads. A thread that
+// starts at block b also computes the groups owned before b that reach into it, so no thread
+// reads what another writes. Results live in a ring per thread, large enough for the groups any
+// one block reads, so they stay in cache.
+//
+// The order is fixed once, from the positions at the start (a later one would renumber the groups
+// and change the order of the sums): in a body that flows, the reach grows, and the ring with it.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <vector>
@@ -16,16 +25,21 @@ namespace cdem::pcmm {
 struct GroupGather {
   static constexpr int kBlock = 512;  // particles per block
 
+  std::vector<int> rank;         // per particle: its place in the gather order
+  std::vector<int> particle_at;  // per place: the particle
   std::vector<int> block_start;  // per block: the first group it owns (num_blocks() + 1 entries)
   std::vector<int> reach_start;  // per block: the first group owned before it that reaches into it
-  std::vector<int> entry_start;  // per particle: its entries 4 g + corner, ascending (np + 1 entries)
+  std::vector<int> entry_start;  // per place: its particle's entries 4 g + corner, ascending
   std::vector<int> entry;
   int ring = 8;  // groups a thread keeps: a power of two, at least any block's reach
 
+  // The band order from positions x (2 per particle) and radii.
+  void set_order(const std::vector<double>& x, const std::vector<double>& radius);
+  // A group's owner: the place of its first corner in the order.
+  int owner(const std::array<int, 3>& t) const { return std::min(rank[t[0]], std::min(rank[t[1]], rank[t[2]])); }
   int num_blocks() const { return static_cast<int>(block_start.size()) - 1; }
-  // From the groups' triangles (canonical: smallest corner first), in order of their smallest
-  // corner (std::logic_error if not), and the particle count.
-  void build(const std::vector<std::array<int, 3>>& tri, int np);
+  // From the groups' triangles in order of their owners (std::logic_error if not).
+  void build(const std::vector<std::array<int, 3>>& tri);
 };
 
 // What the groups hand their particles, in a ring: per group the corner forces, and the stress,
