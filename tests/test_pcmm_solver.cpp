@@ -265,22 +265,27 @@ TEST(PcmmSolver, MarginSkipEqualsFullRebuildOnAVibratingColumn) {
   }
 }
 
-// Forces are gathered, not scattered: 1, 2 and 3 threads give the same bits. The column is wide
-// enough (24 x 60 = 1440 particles, three gather blocks of GroupGather::kBlock) that a thread
-// starts inside the set and computes the groups that reach into its first block itself.
+// Forces are gathered, not scattered: 1, 2 and 3 threads give the same bits. Each body spans
+// three or four gather blocks (GroupGather::kBlock), so that a thread starts inside the set and
+// computes the groups that reach into its first block itself: a column of 24 x 60 = 1440
+// particles, and a random packing (whose gather order is not its index order: it starts with its
+// boundary ring).
 TEST(PcmmSolver, OneTwoAndThreeThreadsGiveIdenticalResults) {
-  ASSERT_GT(24 * 60, 2 * GroupGather::kBlock);
-  Collapse one(false, 1, soft_soil(), square(24, 60, 0.05)), two(false, 2, soft_soil(), square(24, 60, 0.05)),
-      three(false, 3, soft_soil(), square(24, 60, 0.05));
-  one.run(500);
-  two.run(500);
-  three.run(500);
-  EXPECT_GT(one.element_changes, 10);  // the collapse changes the element system, and so the gather
-  for (const Collapse* c : {&two, &three}) {
-    EXPECT_TRUE(same_bits(one.s.p.x, c->s.p.x));
-    EXPECT_TRUE(same_bits(one.s.p.v, c->s.p.v));
-    EXPECT_TRUE(same_bits(one.s.p.stress, c->s.p.stress));
-    EXPECT_TRUE(same_bits(one.s.p.strain, c->s.p.strain));
+  for (const bool lattice : {true, false}) {
+    auto discs = [&] { return lattice ? square(24, 60, 0.05) : random_packing(0, 0, 1.2, 2.0, 0.018, 0.03, 3); };
+    ASSERT_GT(discs().size(), 2u * GroupGather::kBlock);
+    Collapse one(false, 1, soft_soil(), discs()), two(false, 2, soft_soil(), discs()), three(false, 3, soft_soil(), discs());
+    const long steps = lattice ? 500 : 200;
+    one.run(steps);
+    two.run(steps);
+    three.run(steps);
+    EXPECT_GT(one.element_changes, 10);  // the collapse changes the element system, and so the gather
+    for (const Collapse* c : {&two, &three}) {
+      EXPECT_TRUE(same_bits(one.s.p.x, c->s.p.x)) << (lattice ? "lattice" : "random");
+      EXPECT_TRUE(same_bits(one.s.p.v, c->s.p.v)) << (lattice ? "lattice" : "random");
+      EXPECT_TRUE(same_bits(one.s.p.stress, c->s.p.stress)) << (lattice ? "lattice" : "random");
+      EXPECT_TRUE(same_bits(one.s.p.strain, c->s.p.strain)) << (lattice ? "lattice" : "random");
+    }
   }
 }
 
