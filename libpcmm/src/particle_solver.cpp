@@ -277,8 +277,9 @@ DtEstimate ParticleSolver::stable_dt() const {
 }
 
 void ParticleSolver::clear_forces() {
-  std::fill(f_con.begin(), f_con.end(), 0.0);
-  std::fill(f_ext.begin(), f_ext.end(), 0.0);
+  const int n = 2 * size();
+#pragma omp parallel for schedule(static)
+  for (int d = 0; d < n; ++d) f_con[d] = 0, f_ext[d] = 0;
 }
 
 template <MaterialModel M>
