@@ -39,7 +39,7 @@ TEST(GroupGather, BandOrderCutsStripsAcrossTheLongerSide) {
 TEST(GroupGather, BlocksReachesAndEntriesMatchBruteForce) {
   // Triangles of three distinct particles under a scrambled order, of spans up to 700 places:
   // wider than a block, so that some reach back over more than one block.
-  const int np = 5 * GroupGather::kBlock + 77;
+  const int np = 5 * GroupGather{}.block + 77;
   std::mt19937 rng(11);
   GroupGather gg;
   gg.particle_at.resize(np), gg.rank.resize(np);
@@ -58,7 +58,7 @@ TEST(GroupGather, BlocksReachesAndEntriesMatchBruteForce) {
   EXPECT_THROW(gg.build(tri), std::logic_error);
   std::stable_sort(tri.begin(), tri.end(), [&](const auto& s, const auto& t) { return gg.owner(s) < gg.owner(t); });
   gg.build(tri);
-  const int ng = static_cast<int>(tri.size()), nb = gg.num_blocks(), B = GroupGather::kBlock;
+  const int ng = static_cast<int>(tri.size()), nb = gg.num_blocks(), B = GroupGather{}.block;
   ASSERT_EQ(nb, (np + B - 1) / B);
   auto last_place = [&](const std::array<int, 3>& t) {
     return std::max({gg.rank[t[0]], gg.rank[t[1]], gg.rank[t[2]]});

@@ -180,10 +180,12 @@ struct Collapse {
   ParticleSolver s;
   Scheduler sch;
   long element_changes = 0, hosts_evaluated = 0, checks_evaluated = 0;
-  Collapse(bool full, int threads, const Material& m = soft_soil(), std::vector<Disc> discs = square(12, 30, 0.05))
+  Collapse(bool full, int threads, const Material& m = soft_soil(), std::vector<Disc> discs = square(12, 30, 0.05),
+           int gather_block = 0)
       : s("column", m, std::move(discs), 0.05, 0.01) {
     set_threads(threads);
     s.set_full_rebuild(full);
+    if (gather_block > 0) s.set_gather_block(gather_block);
     s.set_gravity(0, -9.81);
     for (int i = 0; i < s.size(); ++i) {
       if (s.p.x0[2 * i + 1] < 0.06) s.fix(i, 0), s.fix(i, 1);
@@ -265,15 +267,38 @@ TEST(PcmmSolver, MarginSkipEqualsFullRebuildOnAVibratingColumn) {
   }
 }
 
+// The gather's order made again as the body flows still gives the full path's results bit for
+// bit, and the same on 1 thread: every path reorders at the same steps. To make it happen in a
+// short run, the blocks are small (16 particles, so that a block's reach is about a row of the
+// 24 x 60 column) and the order is made again at every doubling of the reach (not at 4 x): it is
+// made again once in these 300 steps (measured).
+TEST(PcmmSolver, GatherReorderEqualsOnEveryPathAndThreadCount) {
+  Collapse skip(false, 2, soft_soil(), square(24, 60, 0.05), 16), full(true, 2, soft_soil(), square(24, 60, 0.05), 16),
+      one(false, 1, soft_soil(), square(24, 60, 0.05), 16);
+  for (Collapse* c : {&skip, &full, &one}) c->s.set_gather_regrowth(1.0);
+  skip.run(300);
+  full.run(300);
+  one.run(300);
+  RecordProperty("reorders", std::to_string(skip.s.gather_reorders()));
+  EXPECT_GT(skip.s.gather_reorders(), 0);
+  EXPECT_EQ(skip.s.gather_reorders(), full.s.gather_reorders());
+  EXPECT_EQ(skip.s.elements().keys(), full.s.elements().keys());
+  for (const Collapse* c : {&full, &one}) {
+    EXPECT_TRUE(same_bits(skip.s.p.x, c->s.p.x));
+    EXPECT_TRUE(same_bits(skip.s.p.v, c->s.p.v));
+    EXPECT_TRUE(same_bits(skip.s.p.stress, c->s.p.stress));
+  }
+}
+
 // Forces are gathered, not scattered: 1, 2 and 3 threads give the same bits. Each body spans
-// three or four gather blocks (GroupGather::kBlock), so that a thread starts inside the set and
+// three or four gather blocks (GroupGather::block), so that a thread starts inside the set and
 // computes the groups that reach into its first block itself: a column of 24 x 60 = 1440
 // particles, and a random packing (whose gather order is not its index order: it starts with its
 // boundary ring).
 TEST(PcmmSolver, OneTwoAndThreeThreadsGiveIdenticalResults) {
   for (const bool lattice : {true, false}) {
     auto discs = [&] { return lattice ? square(24, 60, 0.05) : random_packing(0, 0, 1.2, 2.0, 0.018, 0.03, 3); };
-    ASSERT_GT(discs().size(), 2u * GroupGather::kBlock);
+    ASSERT_GT(discs().size(), 2u * GroupGather{}.block);
     Collapse one(false, 1, soft_soil(), discs()), two(false, 2, soft_soil(), discs()), three(false, 3, soft_soil(), discs());
     const long steps = lattice ? 500 : 200;
     one.run(steps);

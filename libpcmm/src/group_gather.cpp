@@ -35,7 +35,7 @@ void GroupGather::set_order(const std::vector<double>& x, const std::vector<doub
 
 void GroupGather::build(const std::vector<std::array<int, 3>>& tri) {
   const int ng = static_cast<int>(tri.size()), np = static_cast<int>(rank.size());
-  const int nb = (np + kBlock - 1) / kBlock;
+  const int nb = (np + block - 1) / block;
   std::vector<int> own(ng);
   for (int g = 0; g < ng; ++g) own[g] = owner(tri[g]);
   for (int g = 1; g < ng; ++g)
@@ -44,13 +44,13 @@ void GroupGather::build(const std::vector<std::array<int, 3>>& tri) {
   // Blocks: the first group owned by each (a search over the sorted owners).
   block_start.resize(nb + 1);
   for (int b = 0; b <= nb; ++b)
-    block_start[b] = static_cast<int>(std::lower_bound(own.begin(), own.end(), b * kBlock) - own.begin());
+    block_start[b] = static_cast<int>(std::lower_bound(own.begin(), own.end(), b * block) - own.begin());
   // The first group owned before each block with a corner in it or beyond (groups ascend, so the
   // first one met is the least), and the ring that holds any block's reach.
   reach_start.assign(block_start.begin(), block_start.end());
   for (int g = 0; g < ng; ++g) {
-    const int last = std::max(rank[tri[g][0]], std::max(rank[tri[g][1]], rank[tri[g][2]])) / kBlock;
-    for (int b = own[g] / kBlock + 1; b <= last; ++b) reach_start[b] = std::min(reach_start[b], g);
+    const int last = std::max(rank[tri[g][0]], std::max(rank[tri[g][1]], rank[tri[g][2]])) / block;
+    for (int b = own[g] / block + 1; b <= last; ++b) reach_start[b] = std::min(reach_start[b], g);
   }
   int reach = 8;
   for (int b = 0; b < nb; ++b) reach = std::max(reach, block_start[b + 1] - reach_start[b]);

@@ -184,7 +184,7 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     ++group_mult_[g];
     elem_group_[e] = g;
   }
-  order_groups_by_owner();
+  order_for_gather();
   const int ng = static_cast<int>(group_tri_.size());
   group_stress_next_.resize(ng);
   group_scale_.resize(ng);
@@ -195,7 +195,6 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     group_scale_[g] = charge_ && charge_->kind(g) == GroupKind::inert ? 0.0
                       : cover_ == CoverRule::even ? group_mult_[g] * even_weight_[group_key_[g]]
                                                   : static_cast<double>(group_mult_[g]) / group_n_[g];
-  gather_.build(group_tri_);
   // Each particle's element count (copies included). Only rock groups enter the particle means
   // (P15, P16): a charge particle's stress is its rock's.
   elem_count_.assign(np, 0);
@@ -203,6 +202,24 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     if (!charge_ || charge_->kind(g) == GroupKind::rock)
       for (int c = 0; c < 3; ++c) elem_count_[group_tri_[g][c]] += group_mult_[g];
   grouped_ = true;
+}
+
+void ParticleSolver::order_for_gather() {
+  // The gather's order is that of the start until the body has flowed so far that a block's reach
+  // has grown past `regrowth` times what it was when the order was made (a dam break mixes the
+  // top of the column into its front): then it is made again from the positions now. The reach
+  // is a function of the groups and the order only, so every path reorders at the same step.
+  order_groups_by_owner();
+  gather_.build(group_tri_);
+  if (ordered_ring_ == 0) {
+    ordered_ring_ = gather_.ring;  // the order of the start (finalize)
+  } else if (gather_.ring > regrowth_ * ordered_ring_) {
+    gather_.set_order(p.x, p.radius);
+    order_groups_by_owner();
+    gather_.build(group_tri_);
+    ordered_ring_ = gather_.ring;
+    ++reorders_;
+  }
 }
 
 void ParticleSolver::order_groups_by_owner() {
@@ -373,7 +390,7 @@ double ParticleSolver::update_groups(double dt) {
       // The particles: forces (already divided by N), and stress and strain as the means over
       // the particle's elements (P15, P16). A particle with no element keeps its stress if it
       // has contacts, and is stress-free if it has none (METHOD.md 5, Open).
-      for (int at = b * GroupGather::kBlock, end = std::min(np, at + GroupGather::kBlock); at < end; ++at) {
+      for (int at = b * gather_.block, end = std::min(np, at + gather_.block); at < end; ++at) {
         const int i = gather_.particle_at[at];
         double sum[kQuantities] = {};
         double f[2] = {0, 0};

@@ -13,8 +13,9 @@
 // reads what another writes. Results live in a ring per thread, large enough for the groups any
 // one block reads, so they stay in cache.
 //
-// The order is fixed once, from the positions at the start (a later one would renumber the groups
-// and change the order of the sums): in a body that flows, the reach grows, and the ring with it.
+// The order is made from the positions at the start. In a body that flows, the reach grows, and
+// the ring with it; the solver then makes the order again from the positions of the moment
+// (ParticleSolver::set_gather_regrowth).
 #include <algorithm>
 #include <array>
 #include <cstddef>
@@ -23,7 +24,7 @@
 namespace cdem::pcmm {
 
 struct GroupGather {
-  static constexpr int kBlock = 512;  // particles per block
+  int block = 512;  // particles per block: the default keeps a block's results in cache
 
   std::vector<int> rank;         // per particle: its place in the gather order
   std::vector<int> particle_at;  // per place: the particle

@@ -3,6 +3,7 @@
 // lists are refreshed, elements are deleted and created from them, and the elements' deformation
 // forces (the same constant-strain-triangle kernel and materials as the blocks, divided by N)
 // are gathered onto the particles, which then move by the shared central difference update.
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,6 +48,12 @@ class ParticleSolver final : public Solver {
   // The reference path of the exact-skip test: every step, examine every host, recompute every N
   // and rebuild the force groups (the skip path does each only where contacts changed).
   void set_full_rebuild(bool full) { full_ = full; }
+  // The gather's order is made again when a block's reach has grown past `growth` (>= 1) times
+  // what it was with the last order (group_gather.hpp); 4 by default. How often it was made again.
+  void set_gather_regrowth(double growth) { regrowth_ = std::max(1.0, growth); }
+  // Particles per gather block (before finalize; 512 by default).
+  void set_gather_block(int particles) { gather_.block = std::max(1, particles); }
+  long gather_reorders() const { return reorders_; }
   void set_stress_memory(StressMemory m) { memory_ = m; }
   // How the superposition weights 1/N are chosen (cover.hpp); the paper's clique rule by default.
   void set_cover_rule(CoverRule c) { cover_ = c; }
@@ -103,6 +110,7 @@ class ParticleSolver final : public Solver {
 
  private:
   void rebuild_groups(const std::vector<ElementSystem::Key>& old_keys);
+  void order_for_gather();
   void order_groups_by_owner();
   template <MaterialModel M>
   double update_groups(double dt);
@@ -134,6 +142,9 @@ class ParticleSolver final : public Solver {
   std::vector<Stress> group_stress_, group_stress_next_;
   std::vector<int> elem_group_;  // the group of each element
   GroupGather gather_;                // how the groups' results reach the particles
+  int ordered_ring_ = 0;              // the gather's ring when its order was made
+  double regrowth_ = 4;
+  long reorders_ = 0;
   std::vector<double> block_plastic_; // plastic work per block, added in block order
   std::vector<int> elem_count_;       // per particle: its rock elements (copies included)
   std::vector<Stress> particle_stress_old_;  // StressMemory::particles only
