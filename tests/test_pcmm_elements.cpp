@@ -7,6 +7,7 @@
 
 #include "cdem/pcmm/contacts.hpp"
 #include "cdem/pcmm/elements.hpp"
+#include "cdem/pcmm/packing.hpp"
 
 using namespace cdem::pcmm;
 
@@ -70,6 +71,27 @@ TEST(PcmmElements, FiveParticleClusterGivesFifteenElements) {
   c.update();
   ASSERT_EQ(c.elems.size(), 15);
   for (int e = 0; e < 15; ++e) EXPECT_EQ(c.elems.n()[e], 5);
+}
+
+// The element system finds N host by host from masks over the host's touching row; the
+// reference is clique_size on each element's triangle (the clusters above test clique_size).
+// A random packing with a wide delta gives N from 3 to beyond 5, so both the masks' answers
+// (N = 3, 4) and clique_size's (N >= 5) are compared.
+TEST(PcmmElements, EveryNIsTheCliqueSizeOfItsTriangle) {
+  Cloud c;
+  c.rules.delta = 0.1;
+  for (const Disc& d : random_packing(0, 0, 2, 2, 0.04, 0.06, 7)) c.add(d.x, d.y, d.r);
+  c.update();
+  ASSERT_GT(c.elems.size(), 1000);
+  int small = 0, large = 0;
+  for (int e = 0; e < c.elems.size(); ++e) {
+    const auto& k = c.elems.keys()[e];
+    const int n = clique_size(c.touching, k[0], k[1], k[2]);
+    ASSERT_EQ(c.elems.n()[e], n) << "element " << e;
+    small += n <= 4, large += n >= 5;
+  }
+  EXPECT_GT(small, 0);
+  EXPECT_GT(large, 0);
 }
 
 namespace {

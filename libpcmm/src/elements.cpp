@@ -133,26 +133,73 @@ int max_clique(std::uint32_t P, const std::uint32_t* adj, int best_so_far) {
 }  // namespace
 
 int clique_size(const ContactLists& t, int a, int b, int c) {
-  // Common touching neighbours of a, b and c (rows are sorted by index). A pile-up can give many;
-  // the first 32 by index are kept, far more than any packing of discs lets touch three others.
+  // Common touching neighbours of a, b and c (rows are sorted by index): one merge walk along the
+  // three rows, in a's order. A pile-up can give many; the first 32 by index are kept, far more
+  // than any packing of discs lets touch three others.
   constexpr int kMax = 32;
   int common[kMax], nc = 0;
+  const int* nb = t.nbr.data();
+  const int *pb = nb + t.start[b], *eb = nb + t.start[b + 1], *pc = nb + t.start[c], *ec = nb + t.start[c + 1];
   for (int k = t.start[a]; k < t.start[a + 1] && nc < kMax; ++k) {
-    const int j = t.nbr[k];
-    if (j == b || j == c) continue;
-    if (std::binary_search(t.nbr.begin() + t.start[b], t.nbr.begin() + t.start[b + 1], j) &&
-        std::binary_search(t.nbr.begin() + t.start[c], t.nbr.begin() + t.start[c + 1], j))
-      common[nc++] = j;
+    const int j = nb[k];
+    while (pb < eb && *pb < j) ++pb;
+    if (pb == eb) break;  // no later j of a's row is in b's
+    while (pc < ec && *pc < j) ++pc;
+    if (pc == ec) break;
+    if (*pb == j && *pc == j && j != b && j != c) common[nc++] = j;
   }
-  if (nc == 0) return 3;
+  // One common neighbour makes a clique of 4 (max_clique of a single vertex is 1).
+  if (nc <= 1) return 3 + nc;
   std::uint32_t adj[kMax] = {};
   for (int i = 0; i < nc; ++i)
     for (int j = i + 1; j < nc; ++j)
-      if (std::binary_search(t.nbr.begin() + t.start[common[i]], t.nbr.begin() + t.start[common[i] + 1], common[j]))
+      if (std::binary_search(nb + t.start[common[i]], nb + t.start[common[i] + 1], common[j]))
         adj[i] |= 1u << j, adj[j] |= 1u << i;
   const std::uint32_t all = nc == 32 ? 0xffffffffu : (1u << nc) - 1;
   return 3 + max_clique(all, adj, 0);
 }
+
+namespace {
+// clique_size for the triangles of one host at a time, from masks over the host's touching row:
+// bit i of mask[j] says that the host's neighbour j touches the host's i-th neighbour. A triangle
+// (a, b, c) with b and c in a's row has the common touching neighbours mask[b] & mask[c] less b
+// and c, the set clique_size's merge finds; with none or one of them N is 3 or 4 at once, with
+// more (or a row too long for the masks) clique_size decides.
+class HostCliques {
+ public:
+  explicit HostCliques(int particles) : place_(particles, -1) {}
+  int size(const ContactLists& t, int a, int b, int c) {
+    if (a != host_) load(t, a);
+    const int pb = m_ > 0 ? place_[b] : -1, pc = m_ > 0 ? place_[c] : -1;
+    if (pb < 0 || pc < 0) return clique_size(t, a, b, c);
+    const std::uint64_t common = mask_[pb] & mask_[pc] & ~((std::uint64_t{1} << pb) | (std::uint64_t{1} << pc));
+    const int nc = std::popcount(common);
+    return nc <= 1 ? 3 + nc : clique_size(t, a, b, c);
+  }
+
+ private:
+  void load(const ContactLists& t, int a) {
+    for (int i = 0; i < m_; ++i) place_[row_[i]] = -1;
+    host_ = a;
+    const int b = t.start[a], k = t.start[a + 1] - b;
+    m_ = k <= kMax ? k : 0;  // a longer row: clique_size for each triangle
+    for (int i = 0; i < m_; ++i) row_[i] = t.nbr[b + i], place_[row_[i]] = i;
+    for (int i = 0; i < m_; ++i) {
+      std::uint64_t m = 0;
+      for (int q = t.start[row_[i]]; q < t.start[row_[i] + 1]; ++q) {
+        const int p = place_[t.nbr[q]];
+        if (p >= 0) m |= std::uint64_t{1} << p;
+      }
+      mask_[i] = m;
+    }
+  }
+  static constexpr int kMax = 64;
+  std::vector<int> place_;  // per particle: its place in the host's row, or -1
+  int host_ = -1, m_ = 0;
+  int row_[kMax];
+  std::uint64_t mask_[kMax];
+};
+}  // namespace
 
 bool ElementSystem::update(const std::vector<double>& xs, const std::vector<double>& rs, const ContactLists& contacts,
                            const ContactLists& touching_lists, const ElementRules& rules, bool full) {
@@ -269,11 +316,13 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   for (int e = 0; e < ne; ++e)
     if (leader_[e] != e) ok[e] = ok[leader_[e]];
 
-  std::vector<char> changed(np, 1);
-  if (have_last) std::copy(changes.contacts.begin(), changes.contacts.end(), changed.begin());
-  std::vector<Key> kept, deleted;
-  kept.reserve(keys_.size());
-  for (int e = 0; e < ne; ++e) (ok[e] ? kept : deleted).push_back(keys_[e]);
+  // Which hosts' contact rows changed (all of them without a last update).
+  const char* row_moved = have_last ? changes.contacts.data() : nullptr;
+  auto changed = [row_moved](int a) { return !row_moved || row_moved[a]; };
+  std::vector<Key>& deleted = deleted_;
+  deleted.clear();
+  for (int e = 0; e < ne; ++e)
+    if (!ok[e]) deleted.push_back(keys_[e]);
 
   // (4) Creation from the candidate gaps of the hosts to examine, per chunk of hosts.
   // A kept element: found in its host's row of the (not yet updated) keys, and not deleted.
@@ -288,19 +337,22 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
     else open.push_back(k);
   };
   const int nc = cdem::num_chunks(np);
-  std::vector<std::vector<Key>> created_c(nc), open_c(nc);
+  std::vector<std::vector<Key>>&created_c = created_c_, &open_c = open_c_;
+  created_c.resize(nc), open_c.resize(nc);
   long examined = 0;
 #pragma omp parallel for schedule(static) reduction(+ : examined)
   for (int ch = 0; ch < nc; ++ch) {
     const int b0 = ch * cdem::kChunk, b1 = std::min(np, b0 + cdem::kChunk);
+    created_c[ch].clear(), open_c[ch].clear();
     for (int a = b0; a < b1; ++a)
-      if (changed[a]) {
+      if (changed(a)) {
         ++examined;
         for_each_gap(contacts, a, [&](int b, int c) { examine(a, b, c, created_c[ch], open_c[ch]); });
       }
   }
   hosts_examined_ = examined;
-  std::vector<Key> created, open;
+  std::vector<Key>&created = created_, &open = open_next_;
+  created.clear(), open.clear();
   for (int ch = 0; ch < nc; ++ch) {
     created.insert(created.end(), created_c[ch].begin(), created_c[ch].end());
     open.insert(open.end(), open_c[ch].begin(), open_c[ch].end());
@@ -310,9 +362,9 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
     // gaps; an element deleted now that is one of its host's candidates joins them (it fails now,
     // so it is open, not created).
     for (const Key& k : open_gaps_)
-      if (!changed[k[0]]) examine(k[0], k[1], k[2], created, open);
+      if (!changed(k[0])) examine(k[0], k[1], k[2], created, open);
     for (const Key& k : deleted)
-      if (!changed[k[0]]) {
+      if (!changed(k[0])) {
         bool candidate = false;
         for_each_gap(contacts, k[0], [&](int b, int c) { candidate = candidate || (b == k[1] && c == k[2]); });
         if (candidate) open.push_back(k);
@@ -322,45 +374,70 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   created.erase(std::unique(created.begin(), created.end()), created.end());
   std::sort(open.begin(), open.end());
   open.erase(std::unique(open.begin(), open.end()), open.end());
-  open_gaps_ = std::move(open);
+  open_gaps_.swap(open);
 
   const bool changed_set = !deleted.empty() || !created.empty() || !updated_;
   if (!full && !changed_set && !changes.any_touching) return false;  // the same keys, and every N as it was
-  previous_ = std::move(keys_);
+  // The new keys: the kept ones merged with the created (the two are disjoint: a key is created
+  // only if it is not kept, and a deleted one fails now, so it is not created either), with where
+  // each element was last step (-1 if new). Without a change they are last step's, in place.
+  const bool same_keys = !changed_set;
+  previous_.swap(keys_);
   const std::vector<Key>& old_keys = previous_;
-  keys_.clear();
-  std::merge(kept.begin(), kept.end(), created.begin(), created.end(), std::back_inserter(keys_));
+  std::vector<int>& was = was_;
+  if (same_keys) {
+    keys_ = old_keys;
+    was.resize(ne);
+    for (int e = 0; e < ne; ++e) was[e] = e;
+  } else {
+    keys_.resize(ne - deleted.size() + created.size());
+    was.resize(keys_.size());
+    std::size_t o = 0, c = 0, e = 0;
+    auto skip_deleted = [&] {
+      while (o < old_keys.size() && !ok[o]) ++o;
+    };
+    for (skip_deleted(); o < old_keys.size() || c < created.size(); ++e) {
+      if (o == old_keys.size() || (c < created.size() && created[c] < old_keys[o])) {
+        keys_[e] = created[c++], was[e] = -1;
+      } else {
+        keys_[e] = old_keys[o], was[e] = static_cast<int>(o);
+        ++o, skip_deleted();
+      }
+    }
+  }
+  const int nk = static_cast<int>(keys_.size());
   // N depends on the touching rows of the element's particles and of their common neighbours,
   // all of which are in the host's row: it is recomputed only where one of those rows changed
   // (or the element is new), which gives exactly what recomputing every N would.
   const std::vector<char>& row_changed = changes.touching;
-  // Where each element was last step (-1 if new): one merge walk over the two sorted key lists.
-  const int nk = static_cast<int>(keys_.size());
-  std::vector<int> was(nk, -1);
-  for (std::size_t e = 0, j = 0; e < keys_.size(); ++e) {
-    while (j < old_keys.size() && old_keys[j] < keys_[e]) ++j;
-    if (j < old_keys.size() && old_keys[j] == keys_[e]) was[e] = static_cast<int>(j);
+  // The leaders and host rows depend on the keys alone.
+  if (!same_keys || host_start_.size() != static_cast<std::size_t>(np) + 1) index_keys(np);
+  // The margins follow their elements; a new element has none yet (without a change they stay).
+  if (!same_keys || margin_at_.size() != static_cast<std::size_t>(nk)) {
+    at_next_.assign(nk, 0.0), slack_next_.assign(nk, -1.0);
+    for (int e = 0; e < nk; ++e)
+      if (was[e] >= 0 && static_cast<std::size_t>(was[e]) < margin_at_.size())
+        at_next_[e] = margin_at_[was[e]], slack_next_[e] = margin_slack_[was[e]];
+    margin_at_.swap(at_next_);
+    margin_slack_.swap(slack_next_);
   }
-  index_keys(np);
-  // The margins follow their elements; a new element has none yet.
-  std::vector<double> at_new(nk, 0.0), slack_new(nk, -1.0);
-  for (int e = 0; e < nk; ++e)
-    if (was[e] >= 0 && static_cast<std::size_t>(was[e]) < margin_at_.size())
-      at_new[e] = margin_at_[was[e]], slack_new[e] = margin_slack_[was[e]];
-  margin_at_ = std::move(at_new);
-  margin_slack_ = std::move(slack_new);
   // N is the triangle's (clique_size is symmetric in its three particles): each leader's is
   // computed, and its copies take it.
-  std::vector<int> n_new(nk);
+  std::vector<int>& n_new = n_next_;
+  n_new.resize(nk);
   const int nl_new = static_cast<int>(leader_list_.size());
-#pragma omp parallel for schedule(static)
-  for (int q = 0; q < nl_new; ++q) {
-    const int e = leader_list_[q];
-    const Key& k = keys_[e];
-    bool recompute = full || was[e] < 0 || row_changed[k[0]] || row_changed[k[1]] || row_changed[k[2]];
-    for (int t = touching_lists.start[k[0]]; t < touching_lists.start[k[0] + 1] && !recompute; ++t)
-      recompute = row_changed[touching_lists.nbr[t]];
-    n_new[e] = recompute ? clique_size(touching_lists, k[0], k[1], k[2]) : n_[was[e]];
+#pragma omp parallel
+  {
+    HostCliques cliques(np);  // the leaders come host by host (keys are sorted by host)
+#pragma omp for schedule(static)
+    for (int q = 0; q < nl_new; ++q) {
+      const int e = leader_list_[q];
+      const Key& k = keys_[e];
+      bool recompute = full || was[e] < 0 || row_changed[k[0]] || row_changed[k[1]] || row_changed[k[2]];
+      for (int t = touching_lists.start[k[0]]; t < touching_lists.start[k[0] + 1] && !recompute; ++t)
+        recompute = row_changed[touching_lists.nbr[t]];
+      n_new[e] = recompute ? cliques.size(touching_lists, k[0], k[1], k[2]) : n_[was[e]];
+    }
   }
   bool n_changed = false;
 #pragma omp parallel for schedule(static) reduction(|| : n_changed)
@@ -368,7 +445,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
     if (leader_[e] != e) n_new[e] = n_new[leader_[e]];
     n_changed = n_changed || was[e] < 0 || n_new[e] != n_[was[e]];
   }
-  n_ = std::move(n_new);
+  n_.swap(n_new);
   updated_ = true;
   return changed_set || n_changed;
 }

@@ -156,45 +156,132 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   // triangle with those very bits (its copies made at the same step), or opens one. So the groups
   // depend only on the history of the element set, not on when they were rebuilt, and rebuilding
   // every step (the full path) gives the same groups, in the same order, as rebuilding on change.
-  // Groups are numbered in the order of their first element; `next` chains one triangle's groups.
-  const std::vector<int> old_group = std::move(elem_group_);
-  const std::vector<Stress> old_stress = std::move(group_stress_);
-  group_tri_.clear(), group_mult_.clear(), group_n_.clear(), group_key_.clear(), group_stress_.clear();
-  elem_group_.assign(ne, -1);
-  std::vector<int> first(ne, -1), next, renumber(old_stress.size(), -1);
-  auto open_group = [&](int e, int L, int last, const Stress& st) {
-    const int g = static_cast<int>(group_tri_.size());
-    group_tri_.push_back(canonical_triangle(keys[e]));
-    group_mult_.push_back(0);
-    group_n_.push_back(elems_.n()[L]);
-    group_key_.push_back(e);
-    group_stress_.push_back(st);
-    next.push_back(-1);
-    (last < 0 ? first[L] : next[last]) = g;
-    return g;
-  };
-  std::size_t j = 0;
-  for (int e = 0; e < ne; ++e) {
-    const int L = lead[e];
-    int last = -1;
-    for (int h = first[L]; h >= 0; h = next[h]) last = h;
-    while (j < old_keys.size() && old_keys[j] < keys[e]) ++j;
-    int g;
-    if (grouped_ && j < old_keys.size() && old_keys[j] == keys[e]) {
-      int& r = renumber[old_group[j]];
-      if (r < 0) r = open_group(e, L, last, old_stress[old_group[j]]);
-      g = r;
-    } else {
-      const std::array<int, 3> t = canonical_triangle(keys[e]);
-      const Stress st = particle_mean(p.stress.data(), t.data());
-      g = first[L];
-      while (g >= 0 && !same_bits(group_stress_[g], st)) g = next[g];
-      if (g < 0) g = open_group(e, L, last, st);
+  // Groups are numbered in the order of their first element. Which copies share a group is
+  // decided per triangle, from its copies alone, so the triangles are done in parallel; the
+  // numbering is then a prefix count over fixed chunks of elements, the same on any thread count.
+  // Scratch kept across rebuilds (per calling thread); only raw pointers enter parallel regions.
+  static thread_local std::vector<int> old_group_tl, was_tl, other_tl, rep_tl, id_tl, count_tl;
+  static thread_local std::vector<Stress> old_stress_tl;
+  old_group_tl.swap(elem_group_);
+  old_stress_tl.swap(group_stress_);
+  const int* old_group = old_group_tl.data();
+  const Stress* old_stress = old_stress_tl.data();
+  elem_group_.resize(ne);
+  was_tl.resize(ne), other_tl.resize(2 * static_cast<std::size_t>(ne)), rep_tl.resize(ne), id_tl.resize(ne);
+  int *was = was_tl.data(), *other = other_tl.data(), *rep = rep_tl.data(), *id = id_tl.data();
+  const int nec = num_chunks(ne);
+  count_tl.assign(nec + 1, 0);
+  int* count = count_tl.data();
+  using Key = ElementSystem::Key;
+  const Key* kp = keys.data();
+  const int* ld = lead.data();
+  auto same_key = [](const Key& a, const Key& b) { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; };
+  // Each element's index in old_keys (-1: new, or no groups yet): a merge walk per chunk, from
+  // the chunk's first key's place (the serial walk's place there too).
+  const bool grouped = grouped_;
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nec; ++c) {
+    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+    std::size_t j = grouped ? std::lower_bound(old_keys.begin(), old_keys.end(), kp[b0]) - old_keys.begin() : 0;
+    for (int e = b0; e < b1; ++e) {
+      other[2 * e] = other[2 * e + 1] = -1;
+      if (!grouped) {
+        was[e] = -1;
+        continue;
+      }
+      while (j < old_keys.size() && old_keys[j] < kp[e]) ++j;
+      was[e] = j < old_keys.size() && same_key(old_keys[j], kp[e]) ? static_cast<int>(j) : -1;
     }
-    ++group_mult_[g];
-    elem_group_[e] = g;
   }
-  const int ng = static_cast<int>(group_tri_.size());
+  // A triangle's other copies, in the slots of its leader: the one hosted by the leader's second
+  // corner, then the third's.
+#pragma omp parallel for schedule(static)
+  for (int e = 0; e < ne; ++e)
+    if (ld[e] != e) other[2 * ld[e] + (kp[e][0] == kp[ld[e]][1] ? 0 : 1)] = e;
+  // The copies of leader e in increasing index: the order in which the groups of a triangle are
+  // opened and searched.
+  auto copies_of = [other](int e, int m[3]) {
+    int k = 0;
+    m[k++] = e;
+    const int a = other[2 * e], b = other[2 * e + 1];
+    if (a >= 0 && b >= 0) m[k++] = std::min(a, b), m[k++] = std::max(a, b);
+    else if (a >= 0 || b >= 0) m[k++] = std::max(a, b);
+    return k;
+  };
+  // A group's stress when it is opened by element e: its old group's, or the mean of P11.
+  const Stress* ps = p.stress.data();
+  auto opening_stress = [&](int e) {
+    if (was[e] >= 0) return old_stress[old_group[was[e]]];
+    const std::array<int, 3> t = canonical_triangle(kp[e]);
+    return particle_mean(ps, t.data());
+  };
+  // Per triangle, each copy's group as the element that opens it (rep, <= the copy): a survivor
+  // that of the first survivor of its old group; a new copy (all of them have the same P11 mean)
+  // the first group opened so far with those bits, or its own.
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nec; ++c) {
+    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+    for (int L = b0; L < b1; ++L) {
+      if (ld[L] != L) continue;
+      int m[3];
+      const int k = copies_of(L, m);
+      Stress st{};
+      bool have_st = false;
+      for (int q = 0; q < k; ++q) {
+        const int e = m[q];
+        int r = e;
+        if (was[e] >= 0) {
+          for (int s = 0; s < q && r == e; ++s)
+            if (was[m[s]] >= 0 && old_group[was[m[s]]] == old_group[was[e]]) r = rep[m[s]];
+        } else {
+          if (!have_st) st = opening_stress(e), have_st = true;
+          for (int s = 0; s < q && r == e; ++s)
+            if (rep[m[s]] == m[s] && same_bits(opening_stress(m[s]), st)) r = m[s];
+        }
+        rep[e] = r;
+      }
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nec; ++c) {
+    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+    int opened = 0;
+    for (int e = b0; e < b1; ++e) opened += rep[e] == e;
+    count[c + 1] = opened;
+  }
+  for (int c = 0; c < nec; ++c) count[c + 1] += count[c];
+  const int ng = count[nec];
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nec; ++c) {
+    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+    int g = count[c];
+    for (int e = b0; e < b1; ++e)
+      if (rep[e] == e) id[e] = g++;
+  }
+  group_tri_.resize(ng), group_mult_.resize(ng), group_n_.resize(ng), group_key_.resize(ng), group_stress_.resize(ng);
+  std::array<int, 3>* gtri = group_tri_.data();
+  int *gmult = group_mult_.data(), *gn = group_n_.data(), *gkey = group_key_.data(), *eg = elem_group_.data();
+  Stress* gstress = group_stress_.data();
+  const int* nn = elems_.n().data();
+  // Each triangle's groups are its own: filled by the triangle's pass alone.
+#pragma omp parallel for schedule(static)
+  for (int L = 0; L < ne; ++L) {
+    if (ld[L] != L) continue;
+    int m[3];
+    const int k = copies_of(L, m);
+    for (int q = 0; q < k; ++q) {
+      const int e = m[q], g = id[rep[e]];
+      if (rep[e] == e) {
+        gtri[g] = canonical_triangle(kp[e]);
+        gmult[g] = 0;
+        gn[g] = nn[L];
+        gkey[g] = e;
+        gstress[g] = opening_stress(e);
+      }
+      ++gmult[g];
+      eg[e] = g;
+    }
+  }
   group_stress_next_.resize(ng);
   group_scale_.resize(ng);
   if (charge_) charge_->classify(group_tri_, p);
