@@ -160,7 +160,8 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   // decided per triangle, from its copies alone, so the triangles are done in parallel; the
   // numbering is then a prefix count over fixed chunks of elements, the same on any thread count.
   // Scratch kept across rebuilds (per calling thread); only raw pointers enter parallel regions.
-  static thread_local std::vector<int> old_group_tl, was_tl, other_tl, rep_tl, id_tl, count_tl;
+  using Key = ElementSystem::Key;
+  static thread_local std::vector<int> old_group_tl, was_tl, other_tl, rep_tl, id_tl, mult_tl, count_tl;
   static thread_local std::vector<Stress> old_stress_tl;
   old_group_tl.swap(elem_group_);
   old_stress_tl.swap(group_stress_);
@@ -168,56 +169,56 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   const Stress* old_stress = old_stress_tl.data();
   elem_group_.resize(ne);
   was_tl.resize(ne), other_tl.resize(2 * static_cast<std::size_t>(ne)), rep_tl.resize(ne), id_tl.resize(ne);
-  int *was = was_tl.data(), *other = other_tl.data(), *rep = rep_tl.data(), *id = id_tl.data();
+  mult_tl.resize(ne);
+  int *was = was_tl.data(), *other = other_tl.data(), *rep = rep_tl.data(), *id = id_tl.data(), *mult = mult_tl.data();
   const int nec = num_chunks(ne);
   count_tl.assign(nec + 1, 0);
   int* count = count_tl.data();
-  using Key = ElementSystem::Key;
   const Key* kp = keys.data();
   const int* ld = lead.data();
-  auto same_key = [](const Key& a, const Key& b) { return a[0] == b[0] && a[1] == b[1] && a[2] == b[2]; };
-  // Each element's index in old_keys (-1: new, or no groups yet): a merge walk per chunk, from
-  // the chunk's first key's place (the serial walk's place there too).
-  const bool grouped = grouped_;
+  const Key* old = old_keys.data();
+  const std::size_t no = grouped_ ? old_keys.size() : 0;  // no groups yet: every element is new
+  auto less = [](const Key& a, const Key& b) {
+    return a[0] != b[0] ? a[0] < b[0] : a[1] != b[1] ? a[1] < b[1] : a[2] < b[2];
+  };
+  // Each element's index in old_keys (-1: new), by a merge walk per chunk from the chunk's first
+  // key's place (where the serial walk would be); and each non-leader in its leader's slots: the
+  // copy hosted by the leader's second corner, then the third's. A slot is not cleared: it holds
+  // a copy only if that element is one now (copies_of checks), so stale slots are harmless.
 #pragma omp parallel for schedule(static)
   for (int c = 0; c < nec; ++c) {
     const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
-    std::size_t j = grouped ? std::lower_bound(old_keys.begin(), old_keys.end(), kp[b0]) - old_keys.begin() : 0;
+    std::size_t j = std::lower_bound(old, old + no, kp[b0], less) - old;
     for (int e = b0; e < b1; ++e) {
-      other[2 * e] = other[2 * e + 1] = -1;
-      if (!grouped) {
-        was[e] = -1;
-        continue;
-      }
-      while (j < old_keys.size() && old_keys[j] < kp[e]) ++j;
-      was[e] = j < old_keys.size() && same_key(old_keys[j], kp[e]) ? static_cast<int>(j) : -1;
+      while (j < no && less(old[j], kp[e])) ++j;
+      was[e] = j < no && !less(kp[e], old[j]) ? static_cast<int>(j) : -1;
+      const int L = ld[e];
+      if (L != e) other[2 * L + (kp[e][0] == kp[L][1] ? 0 : 1)] = e;
     }
   }
-  // A triangle's other copies, in the slots of its leader: the one hosted by the leader's second
-  // corner, then the third's.
-#pragma omp parallel for schedule(static)
-  for (int e = 0; e < ne; ++e)
-    if (ld[e] != e) other[2 * ld[e] + (kp[e][0] == kp[ld[e]][1] ? 0 : 1)] = e;
-  // The copies of leader e in increasing index: the order in which the groups of a triangle are
-  // opened and searched.
-  auto copies_of = [other](int e, int m[3]) {
+  // The copies of leader L in increasing index: the order in which a triangle's groups are opened
+  // and searched.
+  auto copies_of = [=](int L, int m[3]) {
     int k = 0;
-    m[k++] = e;
-    const int a = other[2 * e], b = other[2 * e + 1];
+    m[k++] = L;
+    int a = other[2 * L], b = other[2 * L + 1];
+    auto is_copy = [&](int v, int s) { return v > L && v < ne && ld[v] == L && kp[v][0] == kp[L][1 + s]; };
+    if (!is_copy(a, 0)) a = -1;
+    if (!is_copy(b, 1)) b = -1;
     if (a >= 0 && b >= 0) m[k++] = std::min(a, b), m[k++] = std::max(a, b);
     else if (a >= 0 || b >= 0) m[k++] = std::max(a, b);
     return k;
   };
-  // A group's stress when it is opened by element e: its old group's, or the mean of P11.
+  // A group's stress when element e opens it: its old group's, or the mean of P11.
   const Stress* ps = p.stress.data();
-  auto opening_stress = [&](int e) {
+  auto opening_stress = [=](int e) {
     if (was[e] >= 0) return old_stress[old_group[was[e]]];
     const std::array<int, 3> t = canonical_triangle(kp[e]);
     return particle_mean(ps, t.data());
   };
   // Per triangle, each copy's group as the element that opens it (rep, <= the copy): a survivor
-  // that of the first survivor of its old group; a new copy (all of them have the same P11 mean)
-  // the first group opened so far with those bits, or its own.
+  // takes that of the first survivor of its old group; a new copy (all of them have the same P11
+  // mean) the first group opened so far with those bits, or its own. Each opener counts its copies.
 #pragma omp parallel for schedule(static)
   for (int c = 0; c < nec; ++c) {
     const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
@@ -239,6 +240,8 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
             if (rep[m[s]] == m[s] && same_bits(opening_stress(m[s]), st)) r = m[s];
         }
         rep[e] = r;
+        if (r == e) mult[e] = 0;
+        ++mult[r];
       }
     }
   }
@@ -259,66 +262,101 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
       if (rep[e] == e) id[e] = g++;
   }
   group_tri_.resize(ng), group_mult_.resize(ng), group_n_.resize(ng), group_key_.resize(ng), group_stress_.resize(ng);
+  group_stress_next_.resize(ng);
+  group_scale_.resize(ng);
   std::array<int, 3>* gtri = group_tri_.data();
   int *gmult = group_mult_.data(), *gn = group_n_.data(), *gkey = group_key_.data(), *eg = elem_group_.data();
   Stress* gstress = group_stress_.data();
   const int* nn = elems_.n().data();
-  // Each triangle's groups are its own: filled by the triangle's pass alone.
+  // Element by element: its group, and the group's data where it is opened (groups are numbered
+  // in the order of their openers, so these writes run in order too).
 #pragma omp parallel for schedule(static)
-  for (int L = 0; L < ne; ++L) {
-    if (ld[L] != L) continue;
-    int m[3];
-    const int k = copies_of(L, m);
-    for (int q = 0; q < k; ++q) {
-      const int e = m[q], g = id[rep[e]];
-      if (rep[e] == e) {
-        gtri[g] = canonical_triangle(kp[e]);
-        gmult[g] = 0;
-        gn[g] = nn[L];
-        gkey[g] = e;
-        gstress[g] = opening_stress(e);
-      }
-      ++gmult[g];
-      eg[e] = g;
-    }
+  for (int e = 0; e < ne; ++e) {
+    const int g = id[rep[e]];
+    eg[e] = g;
+    if (rep[e] != e) continue;
+    gtri[g] = canonical_triangle(kp[e]);
+    gmult[g] = mult[e];
+    gn[g] = nn[ld[e]];
+    gkey[g] = e;
+    gstress[g] = opening_stress(e);
   }
-  group_stress_next_.resize(ng);
-  group_scale_.resize(ng);
   if (charge_) charge_->classify(group_tri_, p);
   // A group's force scale: its copies times each copy's weight, 1/N (P14) or the even cover's; an
   // inert group of a charge (charge.hpp) has none.
+  const bool even = cover_ == CoverRule::even;
+  const double* ew = even_weight_.data();
+  double* gscale = group_scale_.data();
+#pragma omp parallel for schedule(static)
   for (int g = 0; g < ng; ++g)
-    group_scale_[g] = charge_ && charge_->kind(g) == GroupKind::inert ? 0.0
-                      : cover_ == CoverRule::even ? group_mult_[g] * even_weight_[group_key_[g]]
-                                                  : static_cast<double>(group_mult_[g]) / group_n_[g];
+    gscale[g] = even ? gmult[g] * ew[gkey[g]] : static_cast<double>(gmult[g]) / gn[g];
+  if (charge_)
+    for (int g = 0; g < ng; ++g)
+      if (charge_->kind(g) == GroupKind::inert) gscale[g] = 0.0;
   // Per chunk of particles, the groups with a corner in it, in group order: its gather. The
   // chunk of a group's smallest corner owns it (writes its stress, counts its plastic work).
-  const int nc = (np + kGatherChunk - 1) / kGatherChunk;
-  chunk_start_.assign(nc + 1, 0);
-  elem_count_.assign(np, 0);
+  // Counted and filled per fixed block of groups, in block order.
+  const int nc = (np + kGatherChunk - 1) / kGatherChunk, nb = num_chunks(ng);
+  // A group's chunks, its smallest corner's first (the corners are canonical: t[0] is the smallest).
   auto chunks_of = [](const std::array<int, 3>& t, int out[3]) {
-    int k = 0;
-    for (int c = 0; c < 3; ++c) {
-      const int ch = t[c] / kGatherChunk;
-      if (std::find(out, out + k, ch) == out + k) out[k++] = ch;
-    }
+    const int c0 = t[0] / kGatherChunk, c1 = t[1] / kGatherChunk, c2 = t[2] / kGatherChunk;
+    int k = 1;
+    out[0] = c0;
+    if (c1 != c0) out[k++] = c1;
+    if (c2 != c0 && c2 != c1) out[k++] = c2;
     return k;
   };
-  for (int g = 0; g < ng; ++g) {
-    int ch[3];
-    const int k = chunks_of(group_tri_[g], ch);
-    for (int q = 0; q < k; ++q) ++chunk_start_[ch[q] + 1];
-    // Only rock groups enter the particle means (P15, P16): a charge particle's stress is its rock's.
-    if (!charge_ || charge_->kind(g) == GroupKind::rock)
-      for (int c = 0; c < 3; ++c) elem_count_[group_tri_[g][c]] += group_mult_[g];
+  static thread_local std::vector<int> block_count_tl;
+  block_count_tl.assign(static_cast<std::size_t>(nb) * nc, 0);
+  int* bcount = block_count_tl.data();  // per block and chunk: entries, then the block's first slot
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    const int g0 = b * kChunk, g1 = std::min(ng, g0 + kChunk);
+    int* row = bcount + static_cast<std::size_t>(b) * nc;
+    for (int g = g0; g < g1; ++g) {
+      int ch[3];
+      const int k = chunks_of(gtri[g], ch);
+      for (int q = 0; q < k; ++q) ++row[ch[q]];
+    }
   }
-  for (int c = 0; c < nc; ++c) chunk_start_[c + 1] += chunk_start_[c];
+  chunk_start_.assign(nc + 1, 0);
+  for (int c = 0; c < nc; ++c) {
+    int at = chunk_start_[c];
+    for (int b = 0; b < nb; ++b) {
+      const int k = bcount[static_cast<std::size_t>(b) * nc + c];
+      bcount[static_cast<std::size_t>(b) * nc + c] = at;
+      at += k;
+    }
+    chunk_start_[c + 1] = at;
+  }
   chunk_entry_.resize(chunk_start_[nc]);
-  std::vector<int> fill(chunk_start_.begin(), chunk_start_.end() - (nc > 0 ? 1 : 0));
-  for (int g = 0; g < ng; ++g) {
-    int ch[3];
-    const int k = chunks_of(group_tri_[g], ch);
-    for (int q = 0; q < k; ++q) chunk_entry_[fill[ch[q]]++] = 2 * g + (q == 0);  // ch[0]: the smallest corner's
+  int* entry = chunk_entry_.data();
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b) {
+    const int g0 = b * kChunk, g1 = std::min(ng, g0 + kChunk);
+    int* slot = bcount + static_cast<std::size_t>(b) * nc;
+    for (int g = g0; g < g1; ++g) {
+      int ch[3];
+      const int k = chunks_of(gtri[g], ch);
+      for (int q = 0; q < k; ++q) entry[slot[ch[q]]++] = 2 * g + (q == 0);  // ch[0]: the smallest corner's
+    }
+  }
+  // Each particle's element count, from its chunk's groups (integer sums: any order gives the
+  // same). Only rock groups enter the particle means (P15, P16): a charge particle's stress is its rock's.
+  elem_count_.resize(np);
+  int* count_p = elem_count_.data();
+  const int* cstart = chunk_start_.data();
+  const Charge* charge = charge_.get();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    const int p0 = c * kGatherChunk, p1 = std::min(np, p0 + kGatherChunk);
+    std::fill(count_p + p0, count_p + p1, 0);
+    for (int q = cstart[c]; q < cstart[c + 1]; ++q) {
+      const int g = entry[q] >> 1;
+      if (charge && charge->kind(g) != GroupKind::rock) continue;
+      for (int t : gtri[g])
+        if (t >= p0 && t < p1) count_p[t] += gmult[g];
+    }
   }
   grouped_ = true;
 }
