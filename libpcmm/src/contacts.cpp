@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cdem/fem/parallel.hpp"
 #include "cdem/pcmm/travel.hpp"
 
 namespace cdem::pcmm {
@@ -296,25 +297,33 @@ void CandidateList::build(const std::vector<double>& x, const std::vector<double
     }
   };
 
-  // Count, prefix sum, fill: each row is written by the thread that owns particle i, then sorted.
+  // One search per particle: each fixed chunk of particles writes its rows, sorted, into its own
+  // buffer (kept per calling thread and reused), then the buffers are copied in chunk order into
+  // the compressed rows.
+  static thread_local std::vector<std::vector<int>> rows_tl;
+  const int nch = cdem::num_chunks(n);
+  if (rows_tl.size() < static_cast<std::size_t>(nch)) rows_tl.resize(nch);
+  std::vector<int>* rows = rows_tl.data();
   int* count = start_.data() + 1;
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    int m = 0;
-    search(i, [&m](int) { ++m; });
-    count[i] = m;
+  for (int ch = 0; ch < nch; ++ch) {
+    std::vector<int>& buf = rows[ch];
+    buf.clear();
+    const int i1 = std::min(n, (ch + 1) * cdem::kChunk);
+    for (int i = ch * cdem::kChunk; i < i1; ++i) {
+      const std::size_t b = buf.size();
+      search(i, [&buf](int j) { buf.push_back(j); });
+      const int m = static_cast<int>(buf.size() - b);
+      sort_small(buf.data() + b, m);
+      count[i] = m;
+    }
   }
   prefix_sum(start_, "CandidateList::build");
   index_.resize(start_[n]);
   const int* st = start_.data();
   int* idx = index_.data();
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    int* row = idx + st[i];
-    int m = 0;
-    search(i, [row, &m](int j) { row[m++] = j; });
-    sort_small(row, m);
-  }
+  for (int ch = 0; ch < nch; ++ch) std::copy(rows[ch].begin(), rows[ch].end(), idx + st[ch * cdem::kChunk]);
 }
 
 bool CandidateList::needs_rebuild(const std::vector<double>& x) const {
@@ -366,7 +375,12 @@ bool same_row(const ContactLists& old, int n, int i, const int* row, int m) {
   if (old.start.size() != static_cast<std::size_t>(n) + 1 || old.start[n] != static_cast<int>(old.nbr.size()))
     return false;
   const int b = old.start[i];
-  return old.start[i + 1] - b == m && std::equal(row, row + m, old.nbr.begin() + b);
+  if (old.start[i + 1] - b != m) return false;
+  // An element-wise loop: rows are short, where a call to memcmp costs more than the compare.
+  const int* o = old.nbr.data() + b;
+  bool same = true;
+  for (int q = 0; q < m; ++q) same &= row[q] == o[q];
+  return same;
 }
 
 // Compacts per-particle rows held at slots + offset(i) with count[i] entries into `out`.

@@ -167,12 +167,17 @@ namespace {
 // more (or a row too long for the masks) clique_size decides.
 class HostCliques {
  public:
-  explicit HostCliques(int particles) : place_(particles, -1) {}
+  explicit HostCliques(int particles) : place_(place_tl) {
+    if (place_.size() < static_cast<std::size_t>(particles)) place_.resize(particles, -1);
+  }
+  ~HostCliques() {
+    for (int i = 0; i < m_; ++i) place_[row_[i]] = -1;  // as found, for the next use
+  }
   int size(const ContactLists& t, int a, int b, int c) {
     if (a != host_) load(t, a);
     const int pb = m_ > 0 ? place_[b] : -1, pc = m_ > 0 ? place_[c] : -1;
     if (pb < 0 || pc < 0) return clique_size(t, a, b, c);
-    const std::uint64_t common = mask_[pb] & mask_[pc] & ~((std::uint64_t{1} << pb) | (std::uint64_t{1} << pc));
+    const std::uint64_t common = mask(t, pb) & mask(t, pc) & ~((std::uint64_t{1} << pb) | (std::uint64_t{1} << pc));
     const int nc = std::popcount(common);
     return nc <= 1 ? 3 + nc : clique_size(t, a, b, c);
   }
@@ -184,21 +189,28 @@ class HostCliques {
     const int b = t.start[a], k = t.start[a + 1] - b;
     m_ = k <= kMax ? k : 0;  // a longer row: clique_size for each triangle
     for (int i = 0; i < m_; ++i) row_[i] = t.nbr[b + i], place_[row_[i]] = i;
-    for (int i = 0; i < m_; ++i) {
-      std::uint64_t m = 0;
-      for (int q = t.start[row_[i]]; q < t.start[row_[i] + 1]; ++q) {
-        const int p = place_[t.nbr[q]];
-        if (p >= 0) m |= std::uint64_t{1} << p;
-      }
-      mask_[i] = m;
+    have_ = 0;
+  }
+  // The mask of the host's i-th neighbour, made when a triangle first needs it.
+  std::uint64_t mask(const ContactLists& t, int i) {
+    if (have_ >> i & 1) return mask_[i];
+    std::uint64_t m = 0;
+    for (int q = t.start[row_[i]]; q < t.start[row_[i] + 1]; ++q) {
+      const int p = place_[t.nbr[q]];
+      if (p >= 0) m |= std::uint64_t{1} << p;
     }
+    have_ |= std::uint64_t{1} << i;
+    return mask_[i] = m;
   }
   static constexpr int kMax = 64;
-  std::vector<int> place_;  // per particle: its place in the host's row, or -1
+  static thread_local std::vector<int> place_tl;  // kept -1 between uses
+  std::vector<int>& place_;  // per particle: its place in the host's row, or -1
   int host_ = -1, m_ = 0;
+  std::uint64_t have_ = 0;
   int row_[kMax];
   std::uint64_t mask_[kMax];
 };
+thread_local std::vector<int> HostCliques::place_tl;
 }  // namespace
 
 bool ElementSystem::update(const std::vector<double>& xs, const std::vector<double>& rs, const ContactLists& contacts,
@@ -382,14 +394,14 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   // only if it is not kept, and a deleted one fails now, so it is not created either), with where
   // each element was last step (-1 if new). Without a change they are last step's, in place.
   const bool same_keys = !changed_set;
-  previous_.swap(keys_);
-  const std::vector<Key>& old_keys = previous_;
   std::vector<int>& was = was_;
+  previous_is_keys_ = same_keys;
   if (same_keys) {
-    keys_ = old_keys;
     was.resize(ne);
     for (int e = 0; e < ne; ++e) was[e] = e;
   } else {
+    previous_.swap(keys_);
+    const std::vector<Key>& old_keys = previous_;
     keys_.resize(ne - deleted.size() + created.size());
     was.resize(keys_.size());
     std::size_t o = 0, c = 0, e = 0;

@@ -64,7 +64,7 @@ class ElementSystem {
 
   const std::vector<Key>& keys() const { return keys_; }
   // The keys before the last update that changed the set (to carry per-element state over).
-  const std::vector<Key>& previous_keys() const { return previous_; }
+  const std::vector<Key>& previous_keys() const { return previous_is_keys_ ? keys_ : previous_; }
   // N of each element (METHOD.md 4, Open): the size of the largest clique of mutually touching
   // particles that holds the element, from the touching relation of the last update.
   const std::vector<int>& n() const { return n_; }
@@ -94,6 +94,7 @@ class ElementSystem {
   std::vector<double> at_next_, slack_next_;
   long hosts_examined_ = 0, checks_evaluated_ = 0;
   bool updated_ = false;
+  bool previous_is_keys_ = false;  // the last update kept the keys: previous_ is not filled
 };
 
 // The largest clique of mutually touching particles that holds a, b and c, from a symmetric
