@@ -268,35 +268,9 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   int *gmult = group_mult_.data(), *gn = group_n_.data(), *gkey = group_key_.data(), *eg = elem_group_.data();
   Stress* gstress = group_stress_.data();
   const int* nn = elems_.n().data();
-  // Element by element: its group, and the group's data where it is opened (groups are numbered
-  // in the order of their openers, so these writes run in order too).
-#pragma omp parallel for schedule(static)
-  for (int e = 0; e < ne; ++e) {
-    const int g = id[rep[e]];
-    eg[e] = g;
-    if (rep[e] != e) continue;
-    gtri[g] = canonical_triangle(kp[e]);
-    gmult[g] = mult[e];
-    gn[g] = nn[ld[e]];
-    gkey[g] = e;
-    gstress[g] = opening_stress(e);
-  }
-  if (charge_) charge_->classify(group_tri_, p);
-  // A group's force scale: its copies times each copy's weight, 1/N (P14) or the even cover's; an
-  // inert group of a charge (charge.hpp) has none.
-  const bool even = cover_ == CoverRule::even;
-  const double* ew = even_weight_.data();
-  double* gscale = group_scale_.data();
-#pragma omp parallel for schedule(static)
-  for (int g = 0; g < ng; ++g)
-    gscale[g] = even ? gmult[g] * ew[gkey[g]] : static_cast<double>(gmult[g]) / gn[g];
-  if (charge_)
-    for (int g = 0; g < ng; ++g)
-      if (charge_->kind(g) == GroupKind::inert) gscale[g] = 0.0;
   // Per chunk of particles, the groups with a corner in it, in group order: its gather. The
   // chunk of a group's smallest corner owns it (writes its stress, counts its plastic work).
-  // Counted and filled per fixed block of groups, in block order.
-  const int nc = (np + kGatherChunk - 1) / kGatherChunk, nb = num_chunks(ng);
+  const int nc = (np + kGatherChunk - 1) / kGatherChunk;
   // A group's chunks, its smallest corner's first (the corners are canonical: t[0] is the smallest).
   auto chunks_of = [](const std::array<int, 3>& t, int out[3]) {
     const int c0 = t[0] / kGatherChunk, c1 = t[1] / kGatherChunk, c2 = t[2] / kGatherChunk;
@@ -307,22 +281,43 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     return k;
   };
   static thread_local std::vector<int> block_count_tl;
-  block_count_tl.assign(static_cast<std::size_t>(nb) * nc, 0);
-  int* bcount = block_count_tl.data();  // per block and chunk: entries, then the block's first slot
+  block_count_tl.assign(static_cast<std::size_t>(nec) * nc, 0);
+  int* bcount = block_count_tl.data();  // per element chunk and gather chunk: entries, then the first slot
+  // Element by element: its group, and where it opens one the group's data, its force scale (its
+  // copies times each copy's weight, 1/N (P14) or the even cover's) and its gather chunks. Groups
+  // are numbered in the order of their openers, so the groups opened in element chunk c are
+  // count[c] .. count[c+1], in order.
+  const bool even = cover_ == CoverRule::even;
+  const double* ew = even_weight_.data();
+  double* gscale = group_scale_.data();
 #pragma omp parallel for schedule(static)
-  for (int b = 0; b < nb; ++b) {
-    const int g0 = b * kChunk, g1 = std::min(ng, g0 + kChunk);
-    int* row = bcount + static_cast<std::size_t>(b) * nc;
-    for (int g = g0; g < g1; ++g) {
+  for (int c = 0; c < nec; ++c) {
+    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+    int* row = bcount + static_cast<std::size_t>(c) * nc;
+    for (int e = b0; e < b1; ++e) {
+      const int g = id[rep[e]];
+      eg[e] = g;
+      if (rep[e] != e) continue;
+      gtri[g] = canonical_triangle(kp[e]);
+      gmult[g] = mult[e];
+      gn[g] = nn[ld[e]];
+      gkey[g] = e;
+      gstress[g] = opening_stress(e);
+      gscale[g] = even ? mult[e] * ew[e] : static_cast<double>(mult[e]) / gn[g];
       int ch[3];
       const int k = chunks_of(gtri[g], ch);
       for (int q = 0; q < k; ++q) ++row[ch[q]];
     }
   }
+  // An inert group of a charge (charge.hpp) has no force.
+  if (charge_) charge_->classify(group_tri_, p);
+  if (charge_)
+    for (int g = 0; g < ng; ++g)
+      if (charge_->kind(g) == GroupKind::inert) gscale[g] = 0.0;
   chunk_start_.assign(nc + 1, 0);
   for (int c = 0; c < nc; ++c) {
     int at = chunk_start_[c];
-    for (int b = 0; b < nb; ++b) {
+    for (int b = 0; b < nec; ++b) {
       const int k = bcount[static_cast<std::size_t>(b) * nc + c];
       bcount[static_cast<std::size_t>(b) * nc + c] = at;
       at += k;
@@ -332,10 +327,9 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   chunk_entry_.resize(chunk_start_[nc]);
   int* entry = chunk_entry_.data();
 #pragma omp parallel for schedule(static)
-  for (int b = 0; b < nb; ++b) {
-    const int g0 = b * kChunk, g1 = std::min(ng, g0 + kChunk);
+  for (int b = 0; b < nec; ++b) {
     int* slot = bcount + static_cast<std::size_t>(b) * nc;
-    for (int g = g0; g < g1; ++g) {
+    for (int g = count[b]; g < count[b + 1]; ++g) {
       int ch[3];
       const int k = chunks_of(gtri[g], ch);
       for (int q = 0; q < k; ++q) entry[slot[ch[q]]++] = 2 * g + (q == 0);  // ch[0]: the smallest corner's
