@@ -54,11 +54,6 @@ bool same_row(const ContactLists& a, const ContactLists& b, int i) {
 
 }  // namespace
 
-std::array<int, 3> canonical_triangle(const std::array<int, 3>& k) {
-  const int m = k[0] < k[1] ? (k[0] < k[2] ? 0 : 2) : (k[1] < k[2] ? 1 : 2);
-  return {k[m], k[(m + 1) % 3], k[(m + 2) % 3]};
-}
-
 namespace {
 // element_conditions_hold with the angle window computed once by the caller (two cosines per call
 // were 3% of a run: the conditions run for every triangle every step).
@@ -197,7 +192,7 @@ class HostCliques {
     std::uint64_t m = 0;
     for (int q = t.start[row_[i]]; q < t.start[row_[i] + 1]; ++q) {
       const int p = place_[t.nbr[q]];
-      if (p >= 0) m |= std::uint64_t{1} << p;
+      m |= static_cast<std::uint64_t>(p >= 0) << (p & 63);  // without a branch: p < 0 half the time
     }
     have_ |= std::uint64_t{1} << i;
     return mask_[i] = m;

@@ -25,7 +25,11 @@ bool element_conditions_hold(const double* x, const double* r, int a, int b, int
 
 // The triangle (a, b, c) rotated to start at its smallest particle: the same counter-clockwise
 // triangle, and the same for its three copies (a, b, c), (b, c, a) and (c, a, b).
-std::array<int, 3> canonical_triangle(const std::array<int, 3>& t);
+// Inline: the force groups call it for every group they rebuild.
+inline std::array<int, 3> canonical_triangle(const std::array<int, 3>& k) {
+  const int m = k[0] < k[1] ? (k[0] < k[2] ? 0 : 2) : (k[1] < k[2] ? 1 : 2);
+  return {k[m], k[(m + 1) % 3], k[(m + 2) % 3]};
+}
 
 // Host a's counter-clockwise neighbours n_i, n_i+1 may span a triangle only when the
 // counter-clockwise gap from n_i to n_i+1 seen from a is below 180 degrees (METHOD.md 3,
