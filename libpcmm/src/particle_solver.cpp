@@ -176,25 +176,20 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   int* count = count_tl.data();
   const Key* kp = keys.data();
   const int* ld = lead.data();
-  const Key* old = old_keys.data();
-  const std::size_t no = grouped_ ? old_keys.size() : 0;  // no groups yet: every element is new
-  auto less = [](const Key& a, const Key& b) {
-    return a[0] != b[0] ? a[0] < b[0] : a[1] != b[1] ? a[1] < b[1] : a[2] < b[2];
-  };
-  // Each element's index in old_keys (-1: new), by a merge walk per chunk from the chunk's first
-  // key's place (where the serial walk would be); and each non-leader in its leader's slots: the
-  // copy hosted by the leader's second corner, then the third's. A slot is not cleared: it holds
-  // a copy only if that element is one now (copies_of checks), so stale slots are harmless.
+  // Each element's index in old_keys, the keys elem_group_ belongs to (the element system's
+  // previous keys, where it has the index; -1: new, or no groups yet); and each non-leader in its
+  // leader's slots: the copy hosted by the leader's second corner, then the third's. A slot is not
+  // cleared: it holds a copy only if that element is one now (copies_of checks), so stale slots
+  // are harmless.
+  if (elems_.previous_index().size() != static_cast<std::size_t>(ne))
+    throw std::logic_error("rebuild_groups: the element system's previous index does not match its keys");
+  const int* prev = elems_.previous_index().data();
+  const long no = grouped_ ? static_cast<long>(old_keys.size()) : 0;
 #pragma omp parallel for schedule(static)
-  for (int c = 0; c < nec; ++c) {
-    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
-    std::size_t j = std::lower_bound(old, old + no, kp[b0], less) - old;
-    for (int e = b0; e < b1; ++e) {
-      while (j < no && less(old[j], kp[e])) ++j;
-      was[e] = j < no && !less(kp[e], old[j]) ? static_cast<int>(j) : -1;
-      const int L = ld[e];
-      if (L != e) other[2 * L + (kp[e][0] == kp[L][1] ? 0 : 1)] = e;
-    }
+  for (int e = 0; e < ne; ++e) {
+    was[e] = prev[e] < no ? prev[e] : -1;
+    const int L = ld[e];
+    if (L != e) other[2 * L + (kp[e][0] == kp[L][1] ? 0 : 1)] = e;
   }
   // The copies of leader L in increasing index: the order in which a triangle's groups are opened
   // and searched.

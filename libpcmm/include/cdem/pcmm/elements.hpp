@@ -69,6 +69,8 @@ class ElementSystem {
   const std::vector<Key>& keys() const { return keys_; }
   // The keys before the last update that changed the set (to carry per-element state over).
   const std::vector<Key>& previous_keys() const { return previous_is_keys_ ? keys_ : previous_; }
+  // For each element, its index in previous_keys() (-1: made in that update).
+  const std::vector<int>& previous_index() const { return was_; }
   // N of each element (METHOD.md 4, Open): the size of the largest clique of mutually touching
   // particles that holds the element, from the touching relation of the last update.
   const std::vector<int>& n() const { return n_; }
