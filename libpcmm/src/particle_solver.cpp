@@ -145,62 +145,155 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   // triangle with those very bits (its copies made at the same step), or opens one. So the groups
   // depend only on the history of the element set, not on when they were rebuilt, and rebuilding
   // every step (the full path) gives the same groups, in the same order, as rebuilding on change.
-  // Groups are numbered in the order of their first element (then by their smallest corner,
-  // order_groups_by_owner); `next` chains one triangle's groups.
-  const std::vector<int> old_group = std::move(elem_group_);
-  const std::vector<Stress> old_stress = std::move(group_stress_);
-  group_tri_.clear(), group_mult_.clear(), group_n_.clear(), group_key_.clear(), group_stress_.clear();
-  elem_group_.assign(ne, -1);
-  std::vector<int> first(ne, -1), next, renumber(old_stress.size(), -1);
-  auto open_group = [&](int e, int L, int last, const Stress& st) {
-    const int g = static_cast<int>(group_tri_.size());
-    group_tri_.push_back(canonical_triangle(keys[e]));
-    group_mult_.push_back(0);
-    group_n_.push_back(elems_.n()[L]);
-    group_key_.push_back(e);
-    group_stress_.push_back(st);
-    next.push_back(-1);
-    (last < 0 ? first[L] : next[last]) = g;
-    return g;
-  };
-  std::size_t j = 0;
+  // Groups are numbered in the order of their first element (then by their owner in the gather,
+  // order_for_gather). Which copies share a group is
+  // decided per triangle, from its copies alone, so the triangles are done in parallel; the
+  // numbering is then a prefix count over fixed chunks of elements, the same on any thread count.
+  // Scratch kept across rebuilds (per calling thread); only raw pointers enter parallel regions.
+  using Key = ElementSystem::Key;
+  static thread_local std::vector<int> old_group_tl, was_tl, other_tl, rep_tl, id_tl, mult_tl, count_tl;
+  static thread_local std::vector<Stress> old_stress_tl;
+  old_group_tl.swap(elem_group_);
+  old_stress_tl.swap(group_stress_);
+  const int* old_group = old_group_tl.data();
+  const Stress* old_stress = old_stress_tl.data();
+  elem_group_.resize(ne);
+  was_tl.resize(ne), other_tl.resize(2 * static_cast<std::size_t>(ne)), rep_tl.resize(ne), id_tl.resize(ne);
+  mult_tl.resize(ne);
+  int *was = was_tl.data(), *other = other_tl.data(), *rep = rep_tl.data(), *id = id_tl.data(), *mult = mult_tl.data();
+  const int nec = num_chunks(ne);
+  count_tl.assign(nec + 1, 0);
+  int* count = count_tl.data();
+  const Key* kp = keys.data();
+  const int* ld = lead.data();
+  // Each element's index in old_keys, the keys elem_group_ belongs to (the element system's
+  // previous keys, where it has the index; -1: new, or no groups yet); and each non-leader in its
+  // leader's slots: the copy hosted by the leader's second corner, then the third's. A slot is not
+  // cleared: it holds a copy only if that element is one now (copies_of checks), so stale slots
+  // are harmless.
+  if (elems_.previous_index().size() != static_cast<std::size_t>(ne))
+    throw std::logic_error("rebuild_groups: the element system's previous index does not match its keys");
+  const int* prev = elems_.previous_index().data();
+  const long no = grouped_ ? static_cast<long>(old_keys.size()) : 0;
+#pragma omp parallel for schedule(static)
   for (int e = 0; e < ne; ++e) {
-    const int L = lead[e];
-    int last = -1;
-    for (int h = first[L]; h >= 0; h = next[h]) last = h;
-    while (j < old_keys.size() && old_keys[j] < keys[e]) ++j;
-    int g;
-    if (grouped_ && j < old_keys.size() && old_keys[j] == keys[e]) {
-      int& r = renumber[old_group[j]];
-      if (r < 0) r = open_group(e, L, last, old_stress[old_group[j]]);
-      g = r;
-    } else {
-      const std::array<int, 3> t = canonical_triangle(keys[e]);
-      const Stress st = particle_mean(p.stress.data(), t.data());
-      g = first[L];
-      while (g >= 0 && !same_bits(group_stress_[g], st)) g = next[g];
-      if (g < 0) g = open_group(e, L, last, st);
-    }
-    ++group_mult_[g];
-    elem_group_[e] = g;
+    was[e] = prev[e] < no ? prev[e] : -1;
+    const int L = ld[e];
+    if (L != e) other[2 * L + (kp[e][0] == kp[L][1] ? 0 : 1)] = e;
   }
-  order_for_gather();
-  const int ng = static_cast<int>(group_tri_.size());
+  // The copies of leader L in increasing index: the order in which a triangle's groups are opened
+  // and searched.
+  auto copies_of = [=](int L, int m[3]) {
+    int k = 0;
+    m[k++] = L;
+    int a = other[2 * L], b = other[2 * L + 1];
+    auto is_copy = [&](int v, int s) { return v > L && v < ne && ld[v] == L && kp[v][0] == kp[L][1 + s]; };
+    if (!is_copy(a, 0)) a = -1;
+    if (!is_copy(b, 1)) b = -1;
+    if (a >= 0 && b >= 0) m[k++] = std::min(a, b), m[k++] = std::max(a, b);
+    else if (a >= 0 || b >= 0) m[k++] = std::max(a, b);
+    return k;
+  };
+  // A group's stress when element e opens it: its old group's, or the mean of P11.
+  const Stress* ps = p.stress.data();
+  auto opening_stress = [=](int e) {
+    if (was[e] >= 0) return old_stress[old_group[was[e]]];
+    const std::array<int, 3> t = canonical_triangle(kp[e]);
+    return particle_mean(ps, t.data());
+  };
+  // Per triangle, each copy's group as the element that opens it (rep, <= the copy): a survivor
+  // takes that of the first survivor of its old group; a new copy (all of them have the same P11
+  // mean) the first group opened so far with those bits, or its own. Each opener counts its copies.
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nec; ++c) {
+    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+    for (int L = b0; L < b1; ++L) {
+      if (ld[L] != L) continue;
+      int m[3];
+      const int k = copies_of(L, m);
+      Stress st{};
+      bool have_st = false;
+      for (int q = 0; q < k; ++q) {
+        const int e = m[q];
+        int r = e;
+        if (was[e] >= 0) {
+          for (int s = 0; s < q && r == e; ++s)
+            if (was[m[s]] >= 0 && old_group[was[m[s]]] == old_group[was[e]]) r = rep[m[s]];
+        } else {
+          if (!have_st) st = opening_stress(e), have_st = true;
+          for (int s = 0; s < q && r == e; ++s)
+            if (rep[m[s]] == m[s] && same_bits(opening_stress(m[s]), st)) r = m[s];
+        }
+        rep[e] = r;
+        if (r == e) mult[e] = 0;
+        ++mult[r];
+      }
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nec; ++c) {
+    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+    int opened = 0;
+    for (int e = b0; e < b1; ++e) opened += rep[e] == e;
+    count[c + 1] = opened;
+  }
+  for (int c = 0; c < nec; ++c) count[c + 1] += count[c];
+  const int ng = count[nec];
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nec; ++c) {
+    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+    int g = count[c];
+    for (int e = b0; e < b1; ++e)
+      if (rep[e] == e) id[e] = g++;
+  }
+  group_tri_.resize(ng), group_mult_.resize(ng), group_n_.resize(ng), group_key_.resize(ng), group_stress_.resize(ng);
   group_stress_next_.resize(ng);
   group_scale_.resize(ng);
+  std::array<int, 3>* gtri = group_tri_.data();
+  int *gmult = group_mult_.data(), *gn = group_n_.data(), *gkey = group_key_.data(), *eg = elem_group_.data();
+  Stress* gstress = group_stress_.data();
+  const int* nn = elems_.n().data();
+  // Element by element: its group, and where it opens one the group's data and its force scale
+  // (its copies times each copy's weight, 1/N (P14) or the even cover's). Groups are numbered in
+  // the order of their openers, so the groups opened in element chunk c are count[c] ..
+  // count[c+1], in order.
+  const bool even = cover_ == CoverRule::even;
+  const double* ew = even_weight_.data();
+  double* gscale = group_scale_.data();
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nec; ++c) {
+    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+    for (int e = b0; e < b1; ++e) {
+      const int g = id[rep[e]];
+      eg[e] = g;
+      if (rep[e] != e) continue;
+      gtri[g] = canonical_triangle(kp[e]);
+      gmult[g] = mult[e];
+      gn[g] = nn[ld[e]];
+      gkey[g] = e;
+      gstress[g] = opening_stress(e);
+      gscale[g] = even ? mult[e] * ew[e] : static_cast<double>(mult[e]) / gn[g];
+    }
+  }
+  order_for_gather();
+  // An inert group of a charge (charge.hpp) has no force.
   if (charge_) charge_->classify(group_tri_, p);
-  // A group's force scale: its copies times each copy's weight, 1/N (P14) or the even cover's; an
-  // inert group of a charge (charge.hpp) has none.
-  for (int g = 0; g < ng; ++g)
-    group_scale_[g] = charge_ && charge_->kind(g) == GroupKind::inert ? 0.0
-                      : cover_ == CoverRule::even ? group_mult_[g] * even_weight_[group_key_[g]]
-                                                  : static_cast<double>(group_mult_[g]) / group_n_[g];
-  // Each particle's element count (copies included). Only rock groups enter the particle means
-  // (P15, P16): a charge particle's stress is its rock's.
-  elem_count_.assign(np, 0);
-  for (int g = 0; g < ng; ++g)
-    if (!charge_ || charge_->kind(g) == GroupKind::rock)
-      for (int c = 0; c < 3; ++c) elem_count_[group_tri_[g][c]] += group_mult_[g];
+  if (charge_)
+    for (int g = 0; g < ng; ++g)
+      if (charge_->kind(g) == GroupKind::inert) group_scale_[g] = 0.0;
+  // Each particle's element count (copies included), from its gather entries. Only rock groups
+  // enter the particle means (P15, P16): a charge particle's stress is its rock's.
+  elem_count_.resize(np);
+  const Charge* charge = charge_.get();
+#pragma omp parallel for schedule(static)
+  for (int at = 0; at < np; ++at) {
+    int m = 0;
+    for (int k = gather_.entry_start[at]; k < gather_.entry_start[at + 1]; ++k) {
+      const int g = gather_.entry[k] >> 2;
+      if (!charge || charge->kind(g) == GroupKind::rock) m += group_mult_[g];
+    }
+    elem_count_[gather_.particle_at[at]] = m;
+  }
   grouped_ = true;
 }
 
@@ -236,6 +329,7 @@ void ParticleSolver::order_groups_by_owner() {
     for (int g = 0; g < ng; ++g) a[g] = b[old_of[g]];
   };
   permute(group_tri_), permute(group_mult_), permute(group_n_), permute(group_key_), permute(group_stress_);
+  permute(group_scale_);
   for (int& g : elem_group_) g = new_of[g];
 }
 

@@ -25,7 +25,11 @@ bool element_conditions_hold(const double* x, const double* r, int a, int b, int
 
 // The triangle (a, b, c) rotated to start at its smallest particle: the same counter-clockwise
 // triangle, and the same for its three copies (a, b, c), (b, c, a) and (c, a, b).
-std::array<int, 3> canonical_triangle(const std::array<int, 3>& t);
+// Inline: the force groups call it for every group they rebuild.
+inline std::array<int, 3> canonical_triangle(const std::array<int, 3>& k) {
+  const int m = k[0] < k[1] ? (k[0] < k[2] ? 0 : 2) : (k[1] < k[2] ? 1 : 2);
+  return {k[m], k[(m + 1) % 3], k[(m + 2) % 3]};
+}
 
 // Host a's counter-clockwise neighbours n_i, n_i+1 may span a triangle only when the
 // counter-clockwise gap from n_i to n_i+1 seen from a is below 180 degrees (METHOD.md 3,
@@ -64,7 +68,9 @@ class ElementSystem {
 
   const std::vector<Key>& keys() const { return keys_; }
   // The keys before the last update that changed the set (to carry per-element state over).
-  const std::vector<Key>& previous_keys() const { return previous_; }
+  const std::vector<Key>& previous_keys() const { return previous_is_keys_ ? keys_ : previous_; }
+  // For each element, its index in previous_keys() (-1: made in that update).
+  const std::vector<int>& previous_index() const { return was_; }
   // N of each element (METHOD.md 4, Open): the size of the largest clique of mutually touching
   // particles that holds the element, from the touching relation of the last update.
   const std::vector<int>& n() const { return n_; }
@@ -85,8 +91,16 @@ class ElementSystem {
   std::vector<double> margin_at_, margin_slack_;  // per element: the deletion check's margin
   ContactLists last_contacts_, last_touching_;
   std::vector<Key> open_gaps_;  // candidate gaps that failed a condition last time, sorted
+  // Scratch of update, kept so that a step allocates nothing: the deleted, created and open keys
+  // (per chunk of hosts, then joined), each element's index in previous_ (-1: new), the next N
+  // and margins.
+  std::vector<Key> deleted_, created_, open_next_;
+  std::vector<std::vector<Key>> created_c_, open_c_;
+  std::vector<int> was_, n_next_;
+  std::vector<double> at_next_, slack_next_;
   long hosts_examined_ = 0, checks_evaluated_ = 0;
   bool updated_ = false;
+  bool previous_is_keys_ = false;  // the last update kept the keys: previous_ is not filled
 };
 
 // The largest clique of mutually touching particles that holds a, b and c, from a symmetric
