@@ -335,10 +335,11 @@ bool CandidateList::needs_rebuild(const std::vector<double>& x) const {
   const double* a = x.data();
   const double* b = x_at_build_.data();
   bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved) if (n > 50000)
+  // Bitwise or, not ||: the loop has no branch and runs as vector code.
+#pragma omp parallel for schedule(static) reduction(| : moved)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const double dx = a[2 * i] - b[2 * i], dy = a[2 * i + 1] - b[2 * i + 1];
-    moved = moved || !(dx * dx + dy * dy <= lim2);  // NaN counts as moved
+    moved |= !(dx * dx + dy * dy <= lim2);  // NaN counts as moved
   }
   return moved;
 }
