@@ -146,9 +146,9 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   // depend only on the history of the element set, not on when they were rebuilt, and rebuilding
   // every step (the full path) gives the same groups, in the same order, as rebuilding on change.
   // Groups are numbered in the order of their first element (then by their owner in the gather,
-  // order_for_gather). Which copies share a group is
-  // decided per triangle, from its copies alone, so the triangles are done in parallel; the
-  // numbering is then a prefix count over fixed chunks of elements, the same on any thread count.
+  // order_for_gather). Which copies share a group is decided per triangle, from its copies alone,
+  // so the triangles are done in parallel; the numbering is then a prefix count over fixed chunks
+  // of elements, the same on any thread count.
   // Scratch kept across rebuilds (per calling thread); only raw pointers enter parallel regions.
   using Key = ElementSystem::Key;
   static thread_local std::vector<int> old_group_tl, was_tl, other_tl, rep_tl, id_tl, mult_tl, count_tl;
