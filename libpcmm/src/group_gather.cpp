@@ -36,7 +36,8 @@ void GroupGather::set_order(const std::vector<double>& x, const std::vector<doub
 void GroupGather::build(const std::vector<std::array<int, 3>>& tri) {
   const int ng = static_cast<int>(tri.size()), np = static_cast<int>(rank.size());
   const int nb = (np + block - 1) / block;
-  std::vector<int> own(ng);
+  static thread_local std::vector<int> own, fill;  // scratch kept across calls
+  own.resize(ng);
   for (int g = 0; g < ng; ++g) own[g] = owner(tri[g]);
   for (int g = 1; g < ng; ++g)
     if (own[g] < own[g - 1])
@@ -61,7 +62,7 @@ void GroupGather::build(const std::vector<std::array<int, 3>>& tri) {
     for (int c = 0; c < 3; ++c) ++entry_start[rank[t[c]] + 1];
   for (int k = 0; k < np; ++k) entry_start[k + 1] += entry_start[k];
   entry.resize(entry_start[np]);
-  std::vector<int> fill(entry_start.begin(), entry_start.end() - 1);
+  fill.assign(entry_start.begin(), entry_start.end() - 1);
   for (int g = 0; g < ng; ++g)
     for (int c = 0; c < 3; ++c) entry[fill[rank[tri[g][c]]]++] = 4 * g + c;
 }

@@ -319,18 +319,48 @@ void ParticleSolver::order_groups_by_owner() {
   // Groups renumbered by their owner in the gather's order, ties kept in order (GroupGather): the
   // force loop then walks every group array in order. Only the numbering changes, the same way on
   // every path, so the groups are still the same on every path.
-  const int ng = static_cast<int>(group_tri_.size()), np = size();
-  std::vector<int> at(np + 1, 0), old_of(ng), new_of(ng), own(ng);
+  // A stable counting sort by owner, then every group array gathered in the new order, into
+  // scratch kept across calls and swapped in.
+  const int ng = static_cast<int>(group_tri_.size()), np = size(), ne = static_cast<int>(elem_group_.size());
+  static thread_local std::vector<int> at, old_of, new_of, own;
+  static thread_local std::vector<double> double_scratch;
+  static thread_local std::vector<std::array<int, 3>> tri_scratch;
+  static thread_local std::vector<Stress> stress_scratch;
+  at.assign(np + 1, 0), old_of.resize(ng), new_of.resize(ng), own.resize(ng);
   for (int g = 0; g < ng; ++g) own[g] = gather_.owner(group_tri_[g]), ++at[own[g] + 1];
   for (int i = 0; i < np; ++i) at[i + 1] += at[i];
   for (int g = 0; g < ng; ++g) new_of[g] = at[own[g]]++, old_of[new_of[g]] = g;
-  auto permute = [&](auto& a) {
-    auto b = a;
-    for (int g = 0; g < ng; ++g) a[g] = b[old_of[g]];
-  };
-  permute(group_tri_), permute(group_mult_), permute(group_n_), permute(group_key_), permute(group_stress_);
-  permute(group_scale_);
-  for (int& g : elem_group_) g = new_of[g];
+  // One parallel region for all the arrays (no barrier between them): where a woken thread is
+  // slow to come (OMP_WAIT_POLICY=PASSIVE on this machine), each region costs.
+  static thread_local std::vector<int> mult_s, n_s, key_s;
+  tri_scratch.resize(ng), mult_s.resize(ng), n_s.resize(ng), key_s.resize(ng), stress_scratch.resize(ng);
+  double_scratch.resize(ng);
+  // Only raw pointers enter the parallel region: the scratch is per thread, and a worker thread
+  // naming it would see its own.
+  const int* from = old_of.data();
+  const int* to = new_of.data();
+  int* eg = elem_group_.data();
+  const auto* tri_in = group_tri_.data();
+  const Stress* stress_in = group_stress_.data();
+  const int *mult_in = group_mult_.data(), *n_in = group_n_.data(), *key_in = group_key_.data();
+  const double* scale_in = group_scale_.data();
+  auto* tri_out = tri_scratch.data();
+  Stress* stress_out = stress_scratch.data();
+  int *mult_out = mult_s.data(), *n_out = n_s.data(), *key_out = key_s.data();
+  double* scale_out = double_scratch.data();
+#pragma omp parallel
+  {
+    auto gather = [&](const auto* in, auto* out) {
+#pragma omp for schedule(static) nowait
+      for (int g = 0; g < ng; ++g) out[g] = in[from[g]];
+    };
+    gather(tri_in, tri_out), gather(mult_in, mult_out), gather(n_in, n_out), gather(key_in, key_out);
+    gather(stress_in, stress_out), gather(scale_in, scale_out);
+#pragma omp for schedule(static) nowait
+    for (int e = 0; e < ne; ++e) eg[e] = to[eg[e]];
+  }
+  group_tri_.swap(tri_scratch), group_mult_.swap(mult_s), group_n_.swap(n_s), group_key_.swap(key_s);
+  group_stress_.swap(stress_scratch), group_scale_.swap(double_scratch);
 }
 
 std::vector<Stress> ParticleSolver::element_stress() const {
