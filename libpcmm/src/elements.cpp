@@ -292,18 +292,30 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   double* m_slack = margin_slack_.data();
   bool all_ok = true;
   long evaluated = 0;
-#pragma omp parallel for schedule(static) reduction(&& : all_ok) reduction(+ : evaluated)
-  for (int q = 0; q < nl; ++q) {
-    const int e = leader_list_[q];
-    if (margins && within_slack(now, m_at[e], m_slack[e])) {
-      ok[e] = 1;
-      continue;
+  // Every check is within its margin when the least margin holds from the earliest evaluation:
+  // now - at_e <= now - at_min < slack_min <= slack_e (rounding is monotone). Then the loop would
+  // skip them all, and every leader's answer is the one it holds.
+  const bool all_within = margins && margins_whole_ && within_slack(now, margin_at_min_, margin_slack_min_);
+  if (!all_within) {
+    double at_min = INFINITY, slack_min = INFINITY;
+#pragma omp parallel for schedule(static) reduction(&& : all_ok) reduction(+ : evaluated) \
+    reduction(min : at_min, slack_min)
+    for (int q = 0; q < nl; ++q) {
+      const int e = leader_list_[q];
+      if (!(margins && within_slack(now, m_at[e], m_slack[e]))) {
+        ++evaluated;
+        ok[e] = holds(keys_[e]);
+        all_ok = all_ok && ok[e];
+        if (margins) m_slack[e] = ok[e] ? element_slack(x, r, keys_[e], rules, w) : -1.0, m_at[e] = now;
+      } else {
+        ok[e] = 1;
+      }
+      at_min = std::min(at_min, m_at[e]), slack_min = std::min(slack_min, m_slack[e]);
     }
-    ++evaluated;
-    ok[e] = holds(keys_[e]);
-    all_ok = all_ok && ok[e];
-    if (margins) m_slack[e] = ok[e] ? element_slack(x, r, keys_[e], rules, w) : -1.0, m_at[e] = now;
+    margin_at_min_ = at_min, margin_slack_min_ = slack_min;
   }
+  // The least margin stands for every leader's until the element set is rebuilt (below).
+  margins_whole_ = margins && all_ok;
   checks_evaluated_ = evaluated;
 
   // The exact skip, fast path: no contact or touching row changed and no element failed, so
@@ -319,6 +331,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
       return false;
     }
   }
+  margins_whole_ = false;
 #pragma omp parallel for schedule(static)
   for (int e = 0; e < ne; ++e)
     if (leader_[e] != e) ok[e] = ok[leader_[e]];

@@ -89,6 +89,10 @@ class ElementSystem {
   std::vector<int> n_, leader_, leader_list_, host_start_;
   std::vector<char> ok_;
   std::vector<double> margin_at_, margin_slack_;  // per element: the deletion check's margin
+  // The earliest evaluation and the least slack over the leaders, and whether they stand for every
+  // leader (since the last pass over them, no element failed and the set was not rebuilt).
+  double margin_at_min_ = 0, margin_slack_min_ = -1;
+  bool margins_whole_ = false;
   ContactLists last_contacts_, last_touching_;
   std::vector<Key> open_gaps_;  // candidate gaps that failed a condition last time, sorted
   // Scratch of update, kept so that a step allocates nothing: the deleted, created and open keys
