@@ -475,6 +475,16 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
     margins->at.assign(n, 0.0);
     margins->slack.assign(n, -1.0);
     margins->candidate_build = cand.builds();
+    margins->at_min = 0, margins->slack_min = -1;
+  }
+  // Every host is within its margin when the least margin holds from the earliest evaluation:
+  // travel - at_i <= travel - at_min < slack_min <= slack_i (rounding is monotone). Then no row is
+  // evaluated and none changes.
+  if (margins && within_slack(travel, margins->at_min, margins->slack_min)) {
+    changes.touching.assign(n, 0), changes.contacts.assign(n, 0);
+    changes.any_touching = changes.any_contacts = false;
+    changes.hosts_evaluated = 0;
+    return;
   }
   double* m_at = margins ? margins->at.data() : nullptr;
   double* m_slack = margins ? margins->slack.data() : nullptr;
@@ -502,7 +512,8 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   char *tch = changes.touching.data(), *cch = changes.contacts.data();
   bool any_t = false, any_c = false;
   long evaluated = 0;
-#pragma omp parallel reduction(|| : any_t, any_c) reduction(+ : evaluated)
+  double at_min = INFINITY, slack_min = INFINITY;
+#pragma omp parallel reduction(|| : any_t, any_c) reduction(+ : evaluated) reduction(min : at_min, slack_min)
   {
     // Each worker's neighbour buffer, grown to the longest row it has seen and then reused.
     static thread_local std::vector<Nbr> buf;
@@ -512,6 +523,7 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
         skipped[i] = 1, tch[i] = cch[i] = 0;
         tcount[i] = touching_lists.start[i + 1] - touching_lists.start[i];
         ccount[i] = contacts.start[i + 1] - contacts.start[i];
+        at_min = std::min(at_min, m_at[i]), slack_min = std::min(slack_min, m_slack[i]);
         continue;
       }
       ++evaluated;
@@ -522,7 +534,10 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
       const int k = touching_of(i, ci + cs[i], m, xp, rp, delta, buf.data(), trow);
       tcount[i] = k;
       ccount[i] = contacts_of(buf.data(), k, crow);
-      if (m_slack) m_slack[i] = host_slack(i, ci + cs[i], m, xp, rp, delta, buf.data(), k, crow, ccount[i]), m_at[i] = travel;
+      if (m_slack) {
+        m_slack[i] = host_slack(i, ci + cs[i], m, xp, rp, delta, buf.data(), k, crow, ccount[i]), m_at[i] = travel;
+        at_min = std::min(at_min, m_at[i]), slack_min = std::min(slack_min, m_slack[i]);
+      }
       tch[i] = !same_row(touching_lists, n, i, trow, k);
       cch[i] = !same_row(contacts, n, i, crow, ccount[i]);
       any_t = any_t || tch[i];
@@ -532,6 +547,7 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   changes.any_touching = any_t;
   changes.any_contacts = any_c;
   changes.hosts_evaluated = evaluated;
+  if (margins) margins->at_min = at_min, margins->slack_min = slack_min;
   // A host that was not evaluated keeps its rows: into its slots, if the lists are rewritten.
   if (margins && (any_t || any_c)) {
 #pragma omp parallel for schedule(static)

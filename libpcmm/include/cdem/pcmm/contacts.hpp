@@ -72,6 +72,7 @@ struct ContactChanges {
 struct ContactMargins {
   std::vector<double> at, slack;
   long candidate_build = -1;  // the candidate list the margins were taken on
+  double at_min = 0, slack_min = -1;  // the earliest evaluation and the least slack over the hosts
 };
 // Refreshes both lists of every particle in one pass over its candidates (the rows are those of
 // build_touching_lists and build_contact_lists below), and reports which rows changed. Rows that
