@@ -216,11 +216,13 @@ DtEstimate BlockSolver::stable_dt() const {
         if (!j) cst_omega_max_sq_lanes(xl, b.material, w2l);
         for (int l = 0; l < nl; ++l) {
           const int e = e0 + l;
-          double w2 = w2l[l];
+          double w2;
           if (j) {
             double xe[6];
             gather_corners(x.data(), tri[e].data(), xe);
             w2 = j->omega_max_sq(e, xe);
+          } else {
+            w2 = w2l[l];
           }
           if (w2 > w2max[c] || !(w2 == w2)) {
             w2max[c] = w2;

@@ -117,6 +117,7 @@ double cst_omega_max_sq(const double x[6], const Material& m);
 // the one-element answer. (Out of line, in a unit compiled without CGAL's -frounding-math, under
 // which the square root is not vectorized.)
 void cst_omega_max_sq_lanes(const double (&x)[6][kCstLanes], const Material& m, double (&w2)[kCstLanes]);
+
 // The same eigenvalue from the symmetric form D^(1/2) B B^T D^(1/2) by the trigonometric
 // method: slower, kept as the test's independent check of the fast one.
 double cst_omega_max_sq_reference(const double x[6], const Material& m);
