@@ -145,13 +145,12 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   // triangle with those very bits (its copies made at the same step), or opens one. So the groups
   // depend only on the history of the element set, not on when they were rebuilt, and rebuilding
   // every step (the full path) gives the same groups, in the same order, as rebuilding on change.
-  // Groups are numbered in the order of their first element (then by their owner in the gather,
-  // order_for_gather). Which copies share a group is decided per triangle, from its copies alone,
-  // so the triangles are done in parallel; the numbering is then a prefix count over fixed chunks
-  // of elements, the same on any thread count.
+  // Groups are numbered by their owner in the gather's order, then in the order of their first
+  // element. Which copies share a group is decided per triangle, from its copies alone, so the
+  // triangles are done in parallel; the numbering is then a stable counting sort by owner.
   // Scratch kept across rebuilds (per calling thread); only raw pointers enter parallel regions.
   using Key = ElementSystem::Key;
-  static thread_local std::vector<int> old_group_tl, was_tl, other_tl, rep_tl, id_tl, mult_tl, count_tl;
+  static thread_local std::vector<int> old_group_tl, was_tl, other_tl, rep_tl, id_tl, mult_tl;
   static thread_local std::vector<Stress> old_stress_tl;
   old_group_tl.swap(elem_group_);
   old_stress_tl.swap(group_stress_);
@@ -162,8 +161,6 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   mult_tl.resize(ne);
   int *was = was_tl.data(), *other = other_tl.data(), *rep = rep_tl.data(), *id = id_tl.data(), *mult = mult_tl.data();
   const int nec = num_chunks(ne);
-  count_tl.assign(nec + 1, 0);
-  int* count = count_tl.data();
   const Key* kp = keys.data();
   const int* ld = lead.data();
   // Each element's index in old_keys, the keys elem_group_ belongs to (the element system's
@@ -230,22 +227,18 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
       }
     }
   }
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nec; ++c) {
-    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
-    int opened = 0;
-    for (int e = b0; e < b1; ++e) opened += rep[e] == e;
-    count[c + 1] = opened;
-  }
-  for (int c = 0; c < nec; ++c) count[c + 1] += count[c];
-  const int ng = count[nec];
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nec; ++c) {
-    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
-    int g = count[c];
-    for (int e = b0; e < b1; ++e)
-      if (rep[e] == e) id[e] = g++;
-  }
+  // Each opener's group number: by its owner in the gather's order, ties in element order (a
+  // stable counting sort), the numbering GroupGather takes, made here so that no group array is
+  // written twice.
+  static thread_local std::vector<int> at_tl;
+  at_tl.assign(np + 1, 0);
+  int* at = at_tl.data();
+  for (int e = 0; e < ne; ++e)
+    if (rep[e] == e) ++at[(id[e] = gather_.owner(kp[e])) + 1];
+  for (int i = 0; i < np; ++i) at[i + 1] += at[i];
+  const int ng = at[np];
+  for (int e = 0; e < ne; ++e)
+    if (rep[e] == e) id[e] = at[id[e]]++;
   group_tri_.resize(ng), group_mult_.resize(ng), group_n_.resize(ng), group_key_.resize(ng), group_stress_.resize(ng);
   group_stress_next_.resize(ng);
   group_scale_.resize(ng);
@@ -254,9 +247,7 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   Stress* gstress = group_stress_.data();
   const int* nn = elems_.n().data();
   // Element by element: its group, and where it opens one the group's data and its force scale
-  // (its copies times each copy's weight, 1/N (P14) or the even cover's). Groups are numbered in
-  // the order of their openers, so the groups opened in element chunk c are count[c] ..
-  // count[c+1], in order.
+  // (its copies times each copy's weight, 1/N (P14) or the even cover's).
   const bool even = cover_ == CoverRule::even;
   const double* ew = even_weight_.data();
   double* gscale = group_scale_.data();
@@ -302,7 +293,6 @@ void ParticleSolver::order_for_gather() {
   // has grown past `regrowth` times what it was when the order was made (a dam break mixes the
   // top of the column into its front): then it is made again from the positions now. The reach
   // is a function of the groups and the order only, so every path reorders at the same step.
-  order_groups_by_owner();
   gather_.build(group_tri_);
   if (ordered_ring_ == 0) {
     ordered_ring_ = gather_.ring;  // the order of the start (finalize)
@@ -316,9 +306,9 @@ void ParticleSolver::order_for_gather() {
 }
 
 void ParticleSolver::order_groups_by_owner() {
-  // Groups renumbered by their owner in the gather's order, ties kept in order (GroupGather): the
-  // force loop then walks every group array in order. Only the numbering changes, the same way on
-  // every path, so the groups are still the same on every path.
+  // After the gather's order is made again: the groups renumbered by their owner in the new
+  // order, ties kept in order, as rebuild_groups numbers them (GroupGather). Only the numbering
+  // changes, the same way on every path, so the groups are still the same on every path.
   // A stable counting sort by owner, then every group array gathered in the new order, into
   // scratch kept across calls and swapped in.
   const int ng = static_cast<int>(group_tri_.size()), np = size(), ne = static_cast<int>(elem_group_.size());
