@@ -228,3 +228,29 @@ TEST(PcmmElements, ConditionsDoNotDependOnTheHost) {
   EXPECT_EQ(element_conditions_hold(c.x.data(), c.r.data(), 1, 2, 0, c.rules), h);
   EXPECT_EQ(element_conditions_hold(c.x.data(), c.r.data(), 2, 0, 1, c.rules), h);
 }
+
+// An element whose triangle turned over keeps its angles, so only the counter-clockwise test
+// (done eight triangles at a time with CGAL's static filter, CGAL's exact predicate where the
+// filter is unsure) deletes it. A 12 x 12 lattice is mirrored (x -> -x) in one step: every
+// triangle turns over, none may survive, and the system rebuilt on the new lists must be the one
+// a new system builds from scratch there.
+TEST(PcmmElements, ElementsThatTurnOverAreDeleted) {
+  Cloud c;
+  c.rules.delta = 0.05;
+  for (const Disc& d : regular_packing(0.05, 0.05, 12, 12, 0.05)) c.add(d.x, d.y, d.r);
+  c.update(false);
+  const auto before = c.elems.keys();
+  ASSERT_GT(before.size(), 500u);
+  for (std::size_t i = 0; i < c.r.size(); ++i) c.x[2 * i] = -c.x[2 * i];
+  c.update(false);
+  for (const auto& k : c.elems.keys()) {
+    EXPECT_TRUE(gap_below_180(c.x.data(), k[0], k[1], k[2]));
+    EXPECT_FALSE(std::binary_search(before.begin(), before.end(), k));
+  }
+  Cloud fresh;
+  fresh.rules = c.rules;
+  fresh.x = c.x, fresh.r = c.r;
+  fresh.update(true);
+  EXPECT_EQ(c.elems.keys(), fresh.elems.keys());
+  EXPECT_EQ(c.elems.n(), fresh.elems.n());
+}

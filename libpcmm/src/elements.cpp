@@ -8,6 +8,7 @@
 #include <iterator>
 #include <numbers>
 
+#include "cdem/fem/cst_kernel.hpp"
 #include "cdem/fem/parallel.hpp"
 
 namespace cdem::pcmm {
@@ -29,14 +30,6 @@ AngleWindow window(const ElementRules& r) {
   return {lo, hi, lo * lo, hi * hi};
 }
 
-// dot = u . v, nn = |u|^2 |v|^2.
-bool angle_ok(double dot, double nn, const AngleWindow& w) {
-  const double d2 = dot * dot;
-  const bool below_hi = w.hi > 0 ? (dot <= 0 || d2 < w.hi2 * nn) : (dot < 0 && d2 > w.hi2 * nn);
-  const bool above_lo = w.lo < 0 ? (dot >= 0 || d2 < w.lo2 * nn) : (dot > 0 && d2 > w.lo2 * nn);
-  return below_hi && above_lo;
-}
-
 // The cyclically adjacent pairs (n_i, n_i+1) of host a's contact list: its candidate gaps.
 template <class F>
 void for_each_gap(const ContactLists& c, int a, F&& f) {
@@ -55,26 +48,85 @@ bool same_row(const ContactLists& a, const ContactLists& b, int i) {
 }  // namespace
 
 namespace {
-// element_conditions_hold with the angle window computed once by the caller (two cosines per call
-// were 3% of a run: the conditions run for every triangle every step).
-bool conditions_hold(const double* x, const double* r, int a0, int b0, int c0, const ElementRules& rules,
-                     const AngleWindow& w) {
-  // From the smallest corner, so that every copy of the triangle gets the same answer to the last
-  // bit (rounding depends on the order of the corners).
-  const auto [a, b, c] = canonical_triangle({a0, b0, c0});
-  const double abx = x[2 * b] - x[2 * a], aby = x[2 * b + 1] - x[2 * a + 1];
-  const double acx = x[2 * c] - x[2 * a], acy = x[2 * c + 1] - x[2 * a + 1];
-  const double bcx = x[2 * c] - x[2 * b], bcy = x[2 * c + 1] - x[2 * b + 1];
-  const double ab2 = abx * abx + aby * aby, ac2 = acx * acx + acy * acy, bc2 = bcx * bcx + bcy * bcy;
+// P1-P3 and the counter-clockwise test of kCstLanes triangles at once, as a vector loop (the
+// conditions run for every leader every step of a full rebuild; one triangle at a time they were
+// a tenth of that step). Every triangle is evaluated from its smallest corner, so that its copies
+// (a, b, c), (b, c, a) and (c, a, b) get the same answer to the last bit (rounding depends on the
+// order of the corners); the same code decides single triangles (element_conditions_hold), so no
+// two callers can disagree near a threshold.
+constexpr int kLanes = kCstLanes;
+struct LaneTest {
+  std::int64_t conditions[kLanes];  // P1-P3 hold
+  std::int64_t left[kLanes];        // the corners turn left, decided by the static filter
+  std::int64_t sure[kLanes];        // ... and the filter was sure (otherwise CGAL decides)
+  std::array<int, 3> tri[kLanes];   // the canonical corners
+};
+
+// Lane l tests key_at(q0 + l) for l < m (the other lanes repeat the first).
+using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
+using LaneMask = long __attribute__((vector_size(kLanes * sizeof(long))));  // -1 true, 0 false
+
+// Lane l tests key_at(q0 + l) for l < m (the other lanes repeat the first). GCC's vector types
+// (as the dt lanes of cst_kernel.cpp): the comparisons give masks, so the loop has no branch.
+template <class KeyAt>
+void test_lanes(const double* x, const double* r, int q0, int m, KeyAt&& key_at, const ElementRules& rules,
+                const AngleWindow& w, LaneTest& out) {
+  Lanes ax, ay, bx, by, cx, cy, ra, rb, rc;
+  for (int l = 0; l < kLanes; ++l) {
+    const std::array<int, 3> t = canonical_triangle(key_at(q0 + (l < m ? l : 0)));
+    out.tri[l] = t;
+    ax[l] = x[2 * t[0]], ay[l] = x[2 * t[0] + 1], ra[l] = r[t[0]];
+    bx[l] = x[2 * t[1]], by[l] = x[2 * t[1] + 1], rb[l] = r[t[1]];
+    cx[l] = x[2 * t[2]], cy[l] = x[2 * t[2] + 1], rc[l] = r[t[2]];
+  }
+  const double delta = rules.delta, f3 = rules.min_edge_factor;
+  // The window of P2 on the squared cosine (AngleWindow).
+  auto angle_ok = [&](Lanes dot, Lanes nn) -> LaneMask {
+    const Lanes d2 = dot * dot;
+    const LaneMask below_hi = w.hi > 0 ? (dot <= 0) | (d2 < w.hi2 * nn) : (dot < 0) & (d2 > w.hi2 * nn);
+    const LaneMask above_lo = w.lo < 0 ? (dot >= 0) | (d2 < w.lo2 * nn) : (dot > 0) & (d2 > w.lo2 * nn);
+    return below_hi & above_lo;
+  };
+  const Lanes abx = bx - ax, aby = by - ay, acx = cx - ax, acy = cy - ay, bcx = cx - bx, bcy = cy - by;
+  const Lanes ab2 = abx * abx + aby * aby, ac2 = acx * acx + acy * acy, bc2 = bcx * bcx + bcy * bcy;
   // P1: all three pairs touch (the test of contacts.hpp, on the same differences).
-  const double sab = r[a] + r[b] + rules.delta, sac = r[a] + r[c] + rules.delta, sbc = r[b] + r[c] + rules.delta;
-  if (!(ab2 < sab * sab) || !(bc2 < sbc * sbc) || !(ac2 < sac * sac)) return false;
+  const Lanes sab = ra + rb + delta, sac = ra + rc + delta, sbc = rb + rc + delta;
+  const LaneMask p1 = (ab2 < sab * sab) & (bc2 < sbc * sbc) & (ac2 < sac * sac);
   // P3: each edge longer than factor x the mean radius of the three particles.
-  const double lmin = rules.min_edge_factor * (r[a] + r[b] + r[c]) / 3, l2 = lmin * lmin;
-  if (!(ab2 > l2) || !(ac2 > l2) || !(bc2 > l2)) return false;
+  const Lanes lmin = f3 * (ra + rb + rc) / 3, l2 = lmin * lmin;
+  const LaneMask p3 = (ab2 > l2) & (ac2 > l2) & (bc2 > l2);
   // P2: each interior angle in (30, 150) degrees.
-  return angle_ok(abx * acx + aby * acy, ab2 * ac2, w) && angle_ok(-(abx * bcx + aby * bcy), ab2 * bc2, w) &&
-         angle_ok(acx * bcx + acy * bcy, ac2 * bc2, w);
+  const LaneMask p2 = angle_ok(abx * acx + aby * acy, ab2 * ac2) & angle_ok(-(abx * bcx + aby * bcy), ab2 * bc2) &
+                      angle_ok(acx * bcx + acy * bcy, ac2 * bc2);
+  // The counter-clockwise test, by CGAL's static filter for orientation_2 (its bound and its
+  // range guards): where the rounded determinant is farther from 0 than the bound, its sign is
+  // the exact one; elsewhere CGAL's exact predicate decides (gap_below_180).
+  const Lanes det = abx * acy - acx * aby;
+  auto abs = [](Lanes v) { return v < 0 ? -v : v; };
+  auto max = [](Lanes p, Lanes q) { return p < q ? q : p; };
+  auto min = [](Lanes p, Lanes q) { return p < q ? p : q; };
+  const Lanes mx = max(abs(abx), abs(acx)), my = max(abs(aby), abs(acy));
+  const Lanes lo = min(mx, my), hi = max(mx, my);
+  const Lanes eps = 8.8872057372592798e-16 * lo * hi;
+  const LaneMask in_range = (lo >= 1e-146) & (hi < 1e153);
+  const LaneMask cond = p1 & p3 & p2, left = det > eps, sure = in_range & (left | (det < -eps));
+  for (int l = 0; l < kLanes; ++l) out.conditions[l] = cond[l], out.left[l] = left[l], out.sure[l] = sure[l];
+}
+
+// out(q, holds) for q in [0, count): whether triangle key_at(q) passes P1-P3 and turns
+// counter-clockwise (the deletion and creation test), kCstLanes at a time.
+template <class KeyAt, class Out>
+void holds_lanes(const double* x, const double* r, int count, KeyAt&& key_at, const ElementRules& rules,
+                 const AngleWindow& w, Out&& out) {
+  LaneTest t;
+  for (int q0 = 0; q0 < count; q0 += kLanes) {
+    const int m = std::min(kLanes, count - q0);
+    test_lanes(x, r, q0, m, key_at, rules, w, t);
+    for (int l = 0; l < m; ++l) {
+      const auto& k = t.tri[l];
+      out(q0 + l, t.conditions[l] && (t.sure[l] ? t.left[l] != 0 : gap_below_180(x, k[0], k[1], k[2])));
+    }
+  }
 }
 }  // namespace
 
@@ -102,7 +154,10 @@ double element_slack(const double* x, const double* r, const std::array<int, 3>&
 }
 
 bool element_conditions_hold(const double* x, const double* r, int a, int b, int c, const ElementRules& rules) {
-  return conditions_hold(x, r, a, b, c, rules, window(rules));
+  LaneTest t;
+  const std::array<int, 3> k{a, b, c};
+  test_lanes(x, r, 0, 1, [&](int) { return k; }, rules, window(rules), t);
+  return t.conditions[0] != 0;
 }
 
 bool gap_below_180(const double* x, int a, int b, int c) {
@@ -274,9 +329,6 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   const int np = static_cast<int>(rs.size());
   const bool have_last = updated_ && !full;
   const AngleWindow w = window(rules);
-  auto holds = [&](const Key& k) {
-    return conditions_hold(x, r, k[0], k[1], k[2], rules, w) && gap_below_180(x, k[0], k[1], k[2]);
-  };
 
   // (3) Deletion: every element is checked every step. Besides P1-P3 an element must still be
   // counter-clockwise: the angle conditions are blind to a triangle that turned over in one step.
@@ -298,19 +350,28 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   const bool all_within = margins && margins_whole_ && within_slack(now, margin_at_min_, margin_slack_min_);
   if (!all_within) {
     double at_min = INFINITY, slack_min = INFINITY;
+    const int nlc = cdem::num_chunks(nl);
+    const int* leaders = leader_list_.data();
+    const Key* keys = keys_.data();
 #pragma omp parallel for schedule(static) reduction(&& : all_ok) reduction(+ : evaluated) \
     reduction(min : at_min, slack_min)
-    for (int q = 0; q < nl; ++q) {
-      const int e = leader_list_[q];
-      if (!(margins && within_slack(now, m_at[e], m_slack[e]))) {
-        ++evaluated;
-        ok[e] = holds(keys_[e]);
-        all_ok = all_ok && ok[e];
-        if (margins) m_slack[e] = ok[e] ? element_slack(x, r, keys_[e], rules, w) : -1.0, m_at[e] = now;
-      } else {
-        ok[e] = 1;
+    for (int ch = 0; ch < nlc; ++ch) {
+      // The chunk's leaders outside their margin, then their tests in lanes.
+      const int q0 = ch * cdem::kChunk, q1 = std::min(nl, q0 + cdem::kChunk);
+      int need[cdem::kChunk], nn = 0;
+      for (int q = q0; q < q1; ++q) {
+        const int e = leaders[q];
+        if (margins && within_slack(now, m_at[e], m_slack[e])) ok[e] = 1;
+        else need[nn++] = e;
       }
-      at_min = std::min(at_min, m_at[e]), slack_min = std::min(slack_min, m_slack[e]);
+      evaluated += nn;
+      holds_lanes(x, r, nn, [&](int i) { return keys[need[i]]; }, rules, w, [&](int i, bool h) {
+        const int e = need[i];
+        ok[e] = h;
+        all_ok = all_ok && h;
+        if (margins) m_slack[e] = h ? element_slack(x, r, keys[e], rules, w) : -1.0, m_at[e] = now;
+      });
+      for (int q = q0; q < q1; ++q) at_min = std::min(at_min, m_at[leaders[q]]), slack_min = std::min(slack_min, m_slack[leaders[q]]);
     }
     margin_at_min_ = at_min, margin_slack_min_ = slack_min;
   }
@@ -323,9 +384,14 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   // now, the element system and N are what they were.
   if (have_last && all_ok && !changes.any_contacts && !changes.any_touching) {
     bool any_open_passes = false;
-    const int no = static_cast<int>(open_gaps_.size());
+    const int no = static_cast<int>(open_gaps_.size()), noc = cdem::num_chunks(no);
+    const Key* open_keys = open_gaps_.data();
 #pragma omp parallel for schedule(static) reduction(|| : any_open_passes)
-    for (int q = 0; q < no; ++q) any_open_passes = any_open_passes || holds(open_gaps_[q]);
+    for (int ch = 0; ch < noc; ++ch) {
+      const int q0 = ch * cdem::kChunk, m = std::min(no - q0, cdem::kChunk);
+      holds_lanes(x, r, m, [&](int i) { return open_keys[q0 + i]; }, rules, w,
+                  [&](int, bool h) { any_open_passes = any_open_passes || h; });
+    }
     if (!any_open_passes) {
       hosts_examined_ = 0;
       return false;
@@ -350,25 +416,28 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
     const int e = find(k[0], k[1], k[2]);
     return e >= 0 && ok[e];
   };
-  auto examine = [&](int a, int b, int c, std::vector<Key>& created, std::vector<Key>& open) {
-    const Key k{a, b, c};
-    if (exists(k)) return;
-    if (holds(k)) created.push_back(k);
-    else open.push_back(k);
+  // The gaps in `trial` that are not kept elements are tested, in lanes: created if they hold,
+  // open if not.
+  auto examine = [&](const std::vector<Key>& trial, std::vector<Key>& created, std::vector<Key>& open) {
+    holds_lanes(x, r, static_cast<int>(trial.size()), [&](int i) { return trial[i]; }, rules, w,
+                [&](int i, bool h) { (h ? created : open).push_back(trial[i]); });
   };
   const int nc = cdem::num_chunks(np);
-  std::vector<std::vector<Key>>&created_c = created_c_, &open_c = open_c_;
-  created_c.resize(nc), open_c.resize(nc);
+  std::vector<std::vector<Key>>&created_c = created_c_, &open_c = open_c_, &trial_c = trial_c_;
+  created_c.resize(nc), open_c.resize(nc), trial_c.resize(nc);
   long examined = 0;
 #pragma omp parallel for schedule(static) reduction(+ : examined)
   for (int ch = 0; ch < nc; ++ch) {
     const int b0 = ch * cdem::kChunk, b1 = std::min(np, b0 + cdem::kChunk);
-    created_c[ch].clear(), open_c[ch].clear();
+    created_c[ch].clear(), open_c[ch].clear(), trial_c[ch].clear();
     for (int a = b0; a < b1; ++a)
       if (changed(a)) {
         ++examined;
-        for_each_gap(contacts, a, [&](int b, int c) { examine(a, b, c, created_c[ch], open_c[ch]); });
+        for_each_gap(contacts, a, [&](int b, int c) {
+          if (!exists({a, b, c})) trial_c[ch].push_back({a, b, c});
+        });
       }
+    examine(trial_c[ch], created_c[ch], open_c[ch]);
   }
   hosts_examined_ = examined;
   std::vector<Key>&created = created_, &open = open_next_;
@@ -381,8 +450,11 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
     // Unchanged hosts: their candidates are last step's. Those that were not elements are the open
     // gaps; an element deleted now that is one of its host's candidates joins them (it fails now,
     // so it is open, not created).
+    std::vector<Key>& trial = trial_;
+    trial.clear();
     for (const Key& k : open_gaps_)
-      if (!changed(k[0])) examine(k[0], k[1], k[2], created, open);
+      if (!changed(k[0]) && !exists(k)) trial.push_back(k);
+    examine(trial, created, open);
     for (const Key& k : deleted)
       if (!changed(k[0])) {
         bool candidate = false;

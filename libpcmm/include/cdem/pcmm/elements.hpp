@@ -95,11 +95,11 @@ class ElementSystem {
   bool margins_whole_ = false;
   ContactLists last_contacts_, last_touching_;
   std::vector<Key> open_gaps_;  // candidate gaps that failed a condition last time, sorted
-  // Scratch of update, kept so that a step allocates nothing: the deleted, created and open keys
-  // (per chunk of hosts, then joined), each element's index in previous_ (-1: new), the next N
-  // and margins.
-  std::vector<Key> deleted_, created_, open_next_;
-  std::vector<std::vector<Key>> created_c_, open_c_;
+  // Scratch of update, kept so that a step allocates nothing: the deleted, created, open and
+  // trial keys (per chunk of hosts, then joined), each element's index in previous_ (-1: new),
+  // the next N and margins.
+  std::vector<Key> deleted_, created_, open_next_, trial_;
+  std::vector<std::vector<Key>> created_c_, open_c_, trial_c_;
   std::vector<int> was_, n_next_;
   std::vector<double> at_next_, slack_next_;
   long hosts_examined_ = 0, checks_evaluated_ = 0;
