@@ -397,6 +397,7 @@ int main(int argc, char** argv) {
                        {"reached", g.reached_equilibrium}}},
         {"nodes", blade.num_nodes()}, {"particles", soil->size()},
         {"elements", blade.num_elements() + soil->elements().size()}, {"contacts", max_contacts},
+        {"gather", gather_summary({soil.get()})},
         {"energy", {{"kinetic", l.kinetic}, {"strain", l.strain}, {"plastic", l.plastic}, {"damping", l.damping},
                     {"boundary", l.boundary}, {"contact", l.contact}, {"external_work", l.external_work},
                     {"balance_error", l.balance_error}}},

@@ -11,3 +11,7 @@ vtk_module_autoinit(TARGETS cdem_fem MODULES ${VTK_LIBRARIES})
 # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 reductions (its own
 # intrinsics header, _mm256_undefined_pd); silence it for the one file that uses Eigen.
 set_source_files_properties(src/static_elastic.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# The Mohr-Coulomb return's elastic test runs one trial at a time and in vector lanes, from one
+# template: without fused multiply-adds both round every operation alike, so a trial is decided the
+# same either way (test MohrCoulomb.LanesElasticTestIsTheReturns).
+set_source_files_properties(src/mohr_coulomb_admissible.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -446,3 +446,51 @@ TEST(MohrCoulomb, UniaxialCompressionPlaneStrain) {
   const double lam = d / (2 * m.G);
   EXPECT_NEAR(dg, std::sqrt(4.0 / 3.0) * lam, 1e-10 * lam);
 }
+
+// The PCMM groups take the return's elastic test eight trials at a time in vector code
+// (mohr_coulomb_elastic_lanes) and skip the return where it passes; the skip is exact only if a
+// trial gets the same answer in a batch as alone in the return (scalar code). Checked on random
+// trials, on trials within a few ulps of the yield surface (found by bisection on the return
+// itself, where a difference in rounding shows: with fused multiply-adds, which the compiler
+// forms differently in scalar and vector code, this test failed), and on non-finite trials.
+TEST(MohrCoulomb, LanesElasticTestIsTheReturns) {
+  const Material m = make_material(30, 10);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto left_as_is = [&](const Stress& s) {
+    Stress t = s;
+    return mohr_coulomb_return(t, m, nullptr) == YieldRegion::elastic;
+  };
+  std::vector<Stress> trials;
+  std::vector<char> borderline;
+  for (int k = 0; k < 4000; ++k) {
+    const Stress s{2e7 * u(rng), 2e7 * u(rng), 1e7 * u(rng), 2e7 * u(rng)};
+    trials.push_back(s), borderline.push_back(0);
+    // Scale the trial about its mean onto the yield surface: the largest admissible factor.
+    const double p = (s.xx + s.yy + s.zz) / 3;
+    auto scaled = [&](double a) { return Stress{p + a * (s.xx - p), p + a * (s.yy - p), a * s.xy, p + a * (s.zz - p)}; };
+    if (!left_as_is(scaled(0)) || left_as_is(scaled(64))) continue;
+    double lo = 0, hi = 64;
+    for (int it = 0; it < 200 && std::nextafter(lo, hi) < hi; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (left_as_is(scaled(mid)) ? lo : hi) = mid;
+    }
+    for (double a : {lo, hi, std::nextafter(lo, 0.0), std::nextafter(hi, 100.0)})
+      trials.push_back(scaled(a)), borderline.push_back(1);
+  }
+  trials.push_back({NAN, 0, 0, 0});
+  trials.push_back({INFINITY, -INFINITY, 0, 0});
+  while (trials.size() % kCstLanes) trials.push_back(trials.front());
+  int borderline_plastic = 0;
+  for (std::size_t b = 0; b < trials.size(); b += kCstLanes) {
+    Stress lane[kCstLanes];
+    long elastic[kCstLanes];
+    for (int l = 0; l < kCstLanes; ++l) lane[l] = trials[b + l];
+    mohr_coulomb_elastic_lanes(lane, m, elastic);
+    for (int l = 0; l < kCstLanes; ++l) {
+      ASSERT_EQ(elastic[l] != 0, left_as_is(lane[l])) << "trial " << b + l;
+      borderline_plastic += b + l < borderline.size() && borderline[b + l] && !elastic[l];
+    }
+  }
+  EXPECT_GT(borderline_plastic, 1000);  // the bisection did put trials on both sides of the surface
+}

@@ -300,6 +300,9 @@ void CaseRun::run() {
   long particles = particles_ ? particles_->size() : 0, point_edge = 0;
   for (const auto& p : sets_) elements += p->elements().size(), particles += p->size();
   for (const auto& c : contacts_) point_edge += static_cast<long>(c->contacts().size());
+  std::vector<const pcmm::ParticleSolver*> all_sets;
+  if (particles_) all_sets.push_back(particles_.get());
+  for (const auto& s : sets_) all_sets.push_back(s.get());
   summary_ = {
       {"case", opt_.name},
       {"scene", scene_.name},
@@ -316,6 +319,7 @@ void CaseRun::run() {
       {"nodes", blocks_.num_nodes()},
       {"particles", particles},
       {"point_edge_contacts", point_edge},
+      {"gather", gather_summary(all_sets)},
       {"elements", elements},
       {"contacts", particles_ ? static_cast<long>(particles_->touching().nbr.size() / 2) : 0L},
       {"element_steps_per_s", wall > 0 ? elements * static_cast<double>(result_.steps) / wall : 0.0},
@@ -372,6 +376,15 @@ int case_main(const std::function<void()>& body) {
     std::cerr << "run stopped: " << e.what() << "\n";
     return 3;
   }
+}
+
+nlohmann::json gather_summary(const std::vector<const pcmm::ParticleSolver*>& sets) {
+  long reorders = 0;
+  int ring = 0, ring_ordered = 0;
+  for (const pcmm::ParticleSolver* s : sets)
+    reorders += s->gather_reorders(), ring = std::max(ring, s->gather_ring()),
+        ring_ordered = std::max(ring_ordered, s->gather_ring_when_ordered());
+  return {{"reorders", reorders}, {"ring", ring}, {"ring_when_ordered", ring_ordered}};
 }
 
 double rel_l2(const std::vector<double>& a, const std::vector<double>& b) {

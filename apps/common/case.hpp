@@ -87,5 +87,8 @@ int case_main(const std::function<void()>& body);
 
 // Relative L2 error of `a` against `b`: ||a - b|| / ||b||.
 double rel_l2(const std::vector<double>& a, const std::vector<double>& b);
+// summary.json's "gather" of particle sets (group_gather.hpp): how often a flow made the gather's
+// order again, and the largest ring (groups a thread keeps) now and when the order was last made.
+nlohmann::json gather_summary(const std::vector<const pcmm::ParticleSolver*>& sets);
 
 }  // namespace cdem

@@ -25,28 +25,42 @@ std::array<double, 2> update_element_range(int begin, int end, const std::array<
                                       double* plastic_strain, YieldRegion* region,
                                       std::array<double, 6>* elem_force) {
   return chunked_reduce<2>(end - begin, [&](int cb, int ce, std::array<double, 2>& acc) {
-    for (int i = cb; i < ce; ++i) {
-      const int e = begin + i;
-      const auto& t = tri[e];
-      double xe[6];
-      gather_corners(x, t.data(), xe);
-      double ve[6];
-      gather_corners(v, t.data(), ve);
-      CstResult r;
-      const CstGradients g = cst_trial(xe, ve, stress[e], mat, dt, r);
-      if (!(r.twice_area > 0)) acc[1] += 1;
-      if constexpr (M != MaterialModel::elastic) {
-        const Stress trial = r.sigma;
-        double dg = 0;
-        region[e] = plastic_correction<M>(r.sigma, mat, &dg);
-        if (region[e] != YieldRegion::elastic) {
-          plastic_strain[e] += dg;
-          acc[0] += 0.5 * r.twice_area * plastic_work_density(trial, r.sigma, mat);
-        }
+    // In batches of kCstLanes, so that the Mohr-Coulomb return's elastic test runs in vector code
+    // (mohr_coulomb_elastic_lanes; one trial at a time it was half of a plastic block's update).
+    for (int i0 = cb; i0 < ce; i0 += kCstLanes) {
+      const int nl = std::min(kCstLanes, ce - i0);
+      CstResult r[kCstLanes];
+      CstGradients g[kCstLanes];
+      for (int l = 0; l < nl; ++l) {
+        const int e = begin + i0 + l;
+        double xe[6], ve[6];
+        gather_corners(x, tri[e].data(), xe);
+        gather_corners(v, tri[e].data(), ve);
+        g[l] = cst_trial(xe, ve, stress[e], mat, dt, r[l]);
+        if (!(r[l].twice_area > 0)) acc[1] += 1;
       }
-      cst_forces(g, 1.0, r);
-      stress[e] = r.sigma;
-      for (int k = 0; k < 6; ++k) elem_force[e][k] = r.f[k];
+      long elastic[kCstLanes] = {};
+      if constexpr (M == MaterialModel::mohr_coulomb) {
+        Stress trial[kCstLanes];
+        for (int l = 0; l < kCstLanes; ++l) trial[l] = r[std::min(l, nl - 1)].sigma;
+        mohr_coulomb_elastic_lanes(trial, mat, elastic);
+      }
+      for (int l = 0; l < nl; ++l) {
+        const int e = begin + i0 + l;
+        if constexpr (M != MaterialModel::elastic) {
+          // A trial the lanes passed is one the return would leave as it is.
+          const Stress trial = r[l].sigma;
+          double dg = 0;
+          region[e] = elastic[l] ? YieldRegion::elastic : plastic_correction<M>(r[l].sigma, mat, &dg);
+          if (region[e] != YieldRegion::elastic) {
+            plastic_strain[e] += dg;
+            acc[0] += 0.5 * r[l].twice_area * plastic_work_density(trial, r[l].sigma, mat);
+          }
+        }
+        cst_forces(g[l], 1.0, r[l]);
+        stress[e] = r[l].sigma;
+        for (int k = 0; k < 6; ++k) elem_force[e][k] = r[l].f[k];
+      }
     }
   });
 }

@@ -21,19 +21,9 @@ namespace cdem {
 
 namespace {
 
-// Tolerance relative to the stress scale max(|s|, C, T, 1). Round-off in a return is a few ulps times
-// the condition of a <= 3x3 system (well under 1e-13 relative); 1e-11 leaves margin for that while
-// being far below any physically meaningful stress difference.
-constexpr double kRelTol = 1e-11;
 // A pivot this small relative to the system's largest entry means the planes are (numerically)
 // dependent, e.g. the three Tresca planes at phi = 0, whose normals sum to zero in pairs.
 constexpr double kSingular = 1e-12;
-
-double tension_limit(const Material& m) {
-  // The cutoff may not lie beyond the MC apex C cot(phi) (FLAC's convention); phi = 0 has no apex.
-  if (m.sin_phi > 0) return std::min(m.T, m.C * m.cos_phi / m.sin_phi);
-  return m.T;
-}
 
 double stress_scale(const double s[3], const Material& m) {
   return std::max({std::abs(s[0]), std::abs(s[1]), std::abs(s[2]), std::abs(m.C), std::abs(m.T), 1.0});
@@ -195,26 +185,22 @@ YieldRegion return_plastic(double s[3], const Material& m, double dep[3], double
 
 YieldRegion mohr_coulomb_return_principal(double s[3], const Material& m, double dep[3]) {
   dep[0] = dep[1] = dep[2] = 0;
-  const double t_eff = tension_limit(m);
-  const double tol = kRelTol * stress_scale(s, m);
+  const double t_eff = mohr_coulomb_tension_limit(m);
+  const double tol = kMohrCoulombRelTol * stress_scale(s, m);
   if (max_yield(s, m, t_eff) <= tol) return YieldRegion::elastic;
   return return_plastic(s, m, dep, t_eff, tol);
 }
 
 YieldRegion mohr_coulomb_return(Stress& st, const Material& m, double* dgamma_p) {
-  // A non-finite trial (an element that collapsed this step) is left as it is: the solver's guards
-  // then stop the run naming the element, instead of this return throwing inside a parallel loop.
-  if (!std::isfinite(st.xx + st.yy + st.xy + st.zz)) return YieldRegion::elastic;
-  // In-plane principal stresses from Mohr's circle: centre c, radius r. A plain square root, not
-  // std::hypot: hypot's overflow guard cost a fifth of a plastic run, and stresses never come
-  // near 1e150; if h and xy are subnormal r may underflow to 0, which the rebuild below handles.
+  // Fast elastic path: admissibility only, the tensor is left untouched.
+  if (mohr_coulomb_admissible(st, m)) return YieldRegion::elastic;
+  // In-plane principal stresses from Mohr's circle: centre c, radius r (a plain square root, as
+  // in the test); if h and xy are subnormal r may underflow to 0, which the rebuild below handles.
   const double c = 0.5 * (st.xx + st.yy), h = 0.5 * (st.xx - st.yy);
   const double r = std::sqrt(h * h + st.xy * st.xy);
   double s[3] = {c + r, c - r, st.zz};
-  const double t_eff = tension_limit(m);
-  const double tol = kRelTol * stress_scale(s, m);
-  // Fast elastic path: admissibility only, the tensor is left untouched.
-  if (max_yield(s, m, t_eff) <= tol) return YieldRegion::elastic;
+  const double t_eff = mohr_coulomb_tension_limit(m);
+  const double tol = kMohrCoulombRelTol * stress_scale(s, m);
 
   double dep[3] = {0, 0, 0};
   const YieldRegion region = return_plastic(s, m, dep, t_eff, tol);

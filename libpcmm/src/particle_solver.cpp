@@ -450,8 +450,16 @@ double ParticleSolver::compute_groups(int g0, int g1, GroupResults& out, bool ow
         bt.s[0][l] = -pr, bt.s[1][l] = -pr, bt.s[2][l] = 0, bt.s[3][l] = -pr;
       }
     if constexpr (M != MaterialModel::elastic) {
+      // Mohr-Coulomb: the return's elastic test for the whole batch in vector code first (it was a
+      // quarter of a soil-cutting run one trial at a time); a trial it passes needs no return.
+      long elastic[kLanes] = {};
+      if constexpr (M == MaterialModel::mohr_coulomb) {
+        Stress trial[kLanes];
+        for (int l = 0; l < kLanes; ++l) trial[l] = {bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
+        mohr_coulomb_elastic_lanes(trial, mat_, elastic);
+      }
       for (int l = 0; l < nl; ++l) {
-        if (kind && kind[gb + l] != GroupKind::rock) continue;
+        if (elastic[l] || (kind && kind[gb + l] != GroupKind::rock)) continue;
         Stress sig{bt.s[0][l], bt.s[1][l], bt.s[2][l], bt.s[3][l]};
         const Stress trial = sig;
         if (plastic_correction<M>(sig, mat_, &bt.dg[l]) != YieldRegion::elastic && owner)

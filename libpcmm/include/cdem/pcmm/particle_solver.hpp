@@ -54,6 +54,9 @@ class ParticleSolver final : public Solver {
   // Particles per gather block (before finalize; 512 by default).
   void set_gather_block(int particles) { gather_.block = std::max(1, particles); }
   long gather_reorders() const { return reorders_; }
+  // The ring the gather needs now, and what it needed when its order was last made.
+  int gather_ring() const { return gather_.ring; }
+  int gather_ring_when_ordered() const { return ordered_ring_; }
   void set_stress_memory(StressMemory m) { memory_ = m; }
   // How the superposition weights 1/N are chosen (cover.hpp); the paper's clique rule by default.
   void set_cover_rule(CoverRule c) { cover_ = c; }
