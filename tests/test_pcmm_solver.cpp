@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 
 #include "cdem/fem/errors.hpp"
 #include "cdem/fem/parallel.hpp"
@@ -213,6 +214,29 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 }  // namespace
+
+// The leaders (the copy of each triangle with the smallest host) are searched for again only
+// where the set changed (ElementSystem::index_keys). Every step of a collapse that changed the
+// set, on the skip path and on the full one, they must be what a search of all keys gives.
+TEST(PcmmSolver, LeadersEqualASearchOfAllKeysEveryStep) {
+  for (bool full : {false, true}) {
+    Collapse c(full, 2);
+    long changes = 0;
+    auto last = c.s.elements().keys();
+    c.sch.add_observer([&](const StepInfo&, const RunResult&) {
+      const auto& keys = c.s.elements().keys();
+      if (keys == last) return;
+      last = keys, ++changes;
+      // Keys are sorted by host: the first element met of each triangle has the smallest host.
+      std::map<std::array<int, 3>, int> first;
+      for (int e = 0; e < static_cast<int>(keys.size()); ++e) first.emplace(canonical_triangle(keys[e]), e);
+      for (int e = 0; e < static_cast<int>(keys.size()); ++e)
+        ASSERT_EQ(c.s.elements().leaders()[e], first.at(canonical_triangle(keys[e]))) << "element " << e;
+    });
+    c.run(1500);
+    EXPECT_GT(changes, 20) << (full ? "full path" : "skip path");
+  }
+}
 
 // DESIGN.md: the incremental element update (only hosts whose contact list changed, plus the
 // gaps that failed) must equal the from-scratch update every step. 2000 steps of a collapse,

@@ -292,16 +292,14 @@ int ElementSystem::find(int a, int b, int c) const {
   return -1;
 }
 
-void ElementSystem::index_keys(int np) {
+void ElementSystem::index_keys(int np, const std::vector<Key>& created) {
   // Compressed rows of the keys per host (they are sorted by host), then each key's leader: the
   // copy of the same triangle with the smallest host (the lowest index, so leader[e] <= e).
   host_start_.assign(np + 1, 0);
   for (const Key& k : keys_) ++host_start_[k[0] + 1];
   for (int p = 0; p < np; ++p) host_start_[p + 1] += host_start_[p];
   const int nk = size();
-  leader_.resize(nk);
-#pragma omp parallel for schedule(static)
-  for (int e = 0; e < nk; ++e) {
+  auto lead_of = [this](int e) {
     const Key& k = keys_[e];
     int lead = e;
     if (k[1] < k[0]) {
@@ -312,7 +310,36 @@ void ElementSystem::index_keys(int np) {
       const int f = find(k[2], k[0], k[1]);
       if (f >= 0) lead = f;
     }
-    leader_[e] = lead;
+    return lead;
+  };
+  // After a change of the set (was_ maps the keys to the previous ones, whose leaders leader_
+  // still holds), a kept element whose old leader was kept and whose triangle gained no copy has
+  // that leader still: the copies that exist now are a subset of those before, and the old
+  // leader, the smallest host among them, is one of them. Only the new elements, those whose
+  // leader went, and the copies of a created element search again: the same leaders as searching
+  // for all of them, at the cost of the changes (the searches were a tenth of a flowing run).
+  const bool incremental = !previous_is_keys_ && was_.size() == static_cast<std::size_t>(nk) &&
+                           leader_.size() == previous_.size() && ok_.size() == previous_.size();
+  if (incremental) {
+    old_leader_.swap(leader_);
+    new_of_old_.assign(previous_.size(), -1);
+    search_.assign(nk, 0);
+    for (int e = 0; e < nk; ++e)
+      if (was_[e] >= 0) new_of_old_[was_[e]] = e;
+    for (const Key& k : created)
+      for (const Key& copy : {Key{k[1], k[2], k[0]}, Key{k[2], k[0], k[1]}})
+        if (const int f = find(copy[0], copy[1], copy[2]); f >= 0) search_[f] = 1;
+  }
+  leader_.resize(nk);
+  const int* was = was_.data();
+  const int* old_leader = old_leader_.data();
+  const int* new_of_old = new_of_old_.data();
+  const char* search = search_.data();
+  const char* kept = ok_.data();
+#pragma omp parallel for schedule(static)
+  for (int e = 0; e < nk; ++e) {
+    const int o = incremental ? was[e] : -1;
+    leader_[e] = o >= 0 && !search[e] && kept[old_leader[o]] ? new_of_old[old_leader[o]] : lead_of(e);
   }
   leader_list_.clear();
   for (int e = 0; e < nk; ++e)
@@ -503,7 +530,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   // (or the element is new), which gives exactly what recomputing every N would.
   const std::vector<char>& row_changed = changes.touching;
   // The leaders and host rows depend on the keys alone.
-  if (!same_keys || host_start_.size() != static_cast<std::size_t>(np) + 1) index_keys(np);
+  if (!same_keys || host_start_.size() != static_cast<std::size_t>(np) + 1) index_keys(np, created);
   // The margins follow their elements; a new element has none yet (without a change they stay).
   if (!same_keys || margin_at_.size() != static_cast<std::size_t>(nk)) {
     at_next_.assign(nk, 0.0), slack_next_.assign(nk, -1.0);

@@ -84,7 +84,9 @@ class ElementSystem {
 
  private:
   int find(int host, int b, int c) const;  // index of key (host, b, c), or -1
-  void index_keys(int particles);
+  // The host rows and the leaders of the keys; after a change of the set, from the last leaders
+  // and the keys `created` (the same leaders as computing them all).
+  void index_keys(int particles, const std::vector<Key>& created);
   std::vector<Key> keys_, previous_;
   std::vector<int> n_, leader_, leader_list_, host_start_;
   std::vector<char> ok_;
@@ -100,7 +102,8 @@ class ElementSystem {
   // the next N and margins.
   std::vector<Key> deleted_, created_, open_next_, trial_;
   std::vector<std::vector<Key>> created_c_, open_c_, trial_c_;
-  std::vector<int> was_, n_next_;
+  std::vector<int> was_, n_next_, old_leader_, new_of_old_;
+  std::vector<char> search_;
   std::vector<double> at_next_, slack_next_;
   long hosts_examined_ = 0, checks_evaluated_ = 0;
   bool updated_ = false;
