@@ -31,11 +31,6 @@ GradientSums gradient_sums(const double x[6]) {
 
 namespace {
 
-// One value per lane, and a lane mask (all bits set where true): GCC's vector types, so that the
-// Newton iteration, whose lanes stop at different steps, runs as vector code with blends.
-using Lanes = double __attribute__((vector_size(kCstLanes * sizeof(double))));
-using LaneMask = long __attribute__((vector_size(kCstLanes * sizeof(long))));
-
 Lanes to_lanes(const double (&a)[kCstLanes]) {
   Lanes v;
   std::memcpy(&v, a, sizeof v);

@@ -18,8 +18,6 @@ namespace {
 // alike, so a trial gets the same answer alone or in a batch. A non-finite trial (an element that
 // collapsed this step) counts as admissible: it is left as it is, and the solver's guards then
 // stop the run naming the element, instead of the return throwing inside a parallel loop.
-using Lanes = double __attribute__((vector_size(kCstLanes * sizeof(double))));
-
 inline double root(double v) { return std::sqrt(v); }
 inline Lanes root(Lanes v) {
   for (int l = 0; l < kCstLanes; ++l) v[l] = std::sqrt(v[l]);

@@ -474,9 +474,13 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   if (margins && (margins->candidate_build != cand.builds() || !have_lists || margins->at.size() != static_cast<std::size_t>(n))) {
     margins->at.assign(n, 0.0);
     margins->slack.assign(n, -1.0);
+    margins->wait.assign(n, 0);
     margins->candidate_build = cand.builds();
     margins->at_min = 0, margins->slack_min = -1;
+    margins->last_travel = travel;
   }
+  const double step_travel = margins ? travel - margins->last_travel : 0;
+  if (margins) margins->last_travel = travel;
   // Every host is within its margin when the least margin holds from the earliest evaluation:
   // travel - at_i <= travel - at_min < slack_min <= slack_i (rounding is monotone). Then no row is
   // evaluated and none changes.
@@ -488,6 +492,7 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   }
   double* m_at = margins ? margins->at.data() : nullptr;
   double* m_slack = margins ? margins->slack.data() : nullptr;
+  unsigned char* m_wait = margins ? margins->wait.data() : nullptr;
   // Which hosts were within their margin (only with margins: the full path evaluates every host).
   static thread_local std::vector<char> skipped_tl;
   if (margins) skipped_tl.assign(n, 0);
@@ -535,7 +540,13 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
       tcount[i] = k;
       ccount[i] = contacts_of(buf.data(), k, crow);
       if (m_slack) {
-        m_slack[i] = host_slack(i, ci + cs[i], m, xp, rp, delta, buf.data(), k, crow, ccount[i]), m_at[i] = travel;
+        if (m_wait[i] > 0) {
+          --m_wait[i], m_slack[i] = -1.0;
+        } else {
+          m_slack[i] = host_slack(i, ci + cs[i], m, xp, rp, delta, buf.data(), k, crow, ccount[i]);
+          if (m_slack[i] < 2 * step_travel) m_wait[i] = kMarginWait;
+        }
+        m_at[i] = travel;
         at_min = std::min(at_min, m_at[i]), slack_min = std::min(slack_min, m_slack[i]);
       }
       tch[i] = !same_row(touching_lists, n, i, trow, k);

@@ -62,12 +62,8 @@ struct LaneTest {
   std::array<int, 3> tri[kLanes];   // the canonical corners
 };
 
-// Lane l tests key_at(q0 + l) for l < m (the other lanes repeat the first).
-using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
-using LaneMask = long __attribute__((vector_size(kLanes * sizeof(long))));  // -1 true, 0 false
-
-// Lane l tests key_at(q0 + l) for l < m (the other lanes repeat the first). GCC's vector types
-// (as the dt lanes of cst_kernel.cpp): the comparisons give masks, so the loop has no branch.
+// Lane l tests key_at(q0 + l) for l < m (the other lanes repeat the first), in GCC's vector types
+// (cst_kernel.hpp): the comparisons give masks, so the loop has no branch.
 template <class KeyAt>
 void test_lanes(const double* x, const double* r, int q0, int m, KeyAt&& key_at, const ElementRules& rules,
                 const AngleWindow& w, LaneTest& out) {

@@ -31,6 +31,13 @@ inline void gather_corners(const double* a, const int t[3], double out[6]) {
 // loops carry them.
 inline constexpr int kCstLanes = 8;
 
+// One value per lane, and a lane mask (all bits set where true, 0 where false): GCC's vector
+// types, for the batched loops whose lanes take different paths (the dt's Newton iteration, the
+// element conditions, the Mohr-Coulomb elastic test): comparisons give masks and ?: blends, so
+// the loops run as vector code without branches.
+using Lanes = double __attribute__((vector_size(kCstLanes * sizeof(double))));
+using LaneMask = long __attribute__((vector_size(kCstLanes * sizeof(long))));
+
 // The corners' 2-vectors of one element into lane l of a batch: out[k][l] = a[2 t[k/2] + k%2].
 template <int L>
 inline void gather_corner_lanes(const double* a, const int t[3], double (&out)[6][L], int l) {

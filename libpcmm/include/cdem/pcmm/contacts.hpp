@@ -69,10 +69,18 @@ struct ContactChanges {
 // triangles are its cyclically adjacent pairs, and the pruning does not depend on where the
 // cut falls (except in exact ties, which leave no margin). A lattice has a neighbour on the cut
 // at every host.
+// A margin shorter than two steps' travel saves a step or two at most, and costs more than the
+// rows it spares (it replays the pruning on true angles, with atan2): a random packing's wave
+// spent 31% of its run there, with 63% of the hosts evaluated every step. Such a host then goes
+// without a margin (slack -1: evaluated every step, which is always exact) for its next
+// kMarginWait evaluations, and tries again.
+inline constexpr int kMarginWait = 8;
 struct ContactMargins {
   std::vector<double> at, slack;
+  std::vector<unsigned char> wait;  // per host: evaluations left without a margin
   long candidate_build = -1;  // the candidate list the margins were taken on
   double at_min = 0, slack_min = -1;  // the earliest evaluation and the least slack over the hosts
+  double last_travel = 0;  // the travel at the last update: the step's travel is the difference
 };
 // Refreshes both lists of every particle in one pass over its candidates (the rows are those of
 // build_touching_lists and build_contact_lists below), and reports which rows changed. Rows that
