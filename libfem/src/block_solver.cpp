@@ -226,8 +226,10 @@ DtEstimate BlockSolver::stable_dt() const {
       for (int e0 = cb; e0 < ce; e0 += kCstLanes) {
         const int nl = std::min(kCstLanes, ce - e0);
         double xl[6][kCstLanes], w2l[kCstLanes];
-        for (int l = 0; l < kCstLanes; ++l) gather_corner_lanes(x.data(), tri[e0 + std::min(l, nl - 1)].data(), xl, l);
-        if (!j) cst_omega_max_sq_lanes(xl, b.material, w2l);
+        if (!j) {
+          for (int l = 0; l < kCstLanes; ++l) gather_corner_lanes(x.data(), tri[e0 + std::min(l, nl - 1)].data(), xl, l);
+          cst_omega_max_sq_lanes(xl, b.material, w2l);
+        }
         for (int l = 0; l < nl; ++l) {
           const int e = e0 + l;
           double w2;

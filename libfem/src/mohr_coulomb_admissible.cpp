@@ -28,12 +28,12 @@ T larger(T a, T b) { return a < b ? b : a; }
 template <class T>
 T magnitude(T a) { return a < 0 ? -a : a; }
 
-// True (a lane mask for Lanes) where the trial is admissible; s gets its principal stresses.
+// True (a lane mask for Lanes) where the trial is admissible.
 template <class T>
-auto admissible(T xx, T yy, T xy, T zz, const Material& m, double t_eff, T (&s)[3]) {
+auto admissible(T xx, T yy, T xy, T zz, const Material& m, double t_eff) {
   const T c = 0.5 * (xx + yy), h = 0.5 * (xx - yy);
   const T r = root(h * h + xy * xy);
-  s[0] = c + r, s[1] = c - r, s[2] = zz;
+  const T s[3] = {c + r, c - r, zz};
   const double floor = std::max({std::abs(m.C), std::abs(m.T), 1.0});
   const T scale = larger(larger(larger(magnitude(s[0]), magnitude(s[1])), magnitude(s[2])), T{} + floor);
   const double kmc = 2 * m.C * m.cos_phi;
@@ -50,14 +50,13 @@ auto admissible(T xx, T yy, T xy, T zz, const Material& m, double t_eff, T (&s)[
 }  // namespace
 
 bool mohr_coulomb_admissible(const Stress& st, const Material& m) {
-  double s[3];
-  return admissible(st.xx, st.yy, st.xy, st.zz, m, mohr_coulomb_tension_limit(m), s);
+  return admissible(st.xx, st.yy, st.xy, st.zz, m, mohr_coulomb_tension_limit(m));
 }
 
 void mohr_coulomb_elastic_lanes(const Stress (&trial)[kCstLanes], const Material& m, long (&elastic)[kCstLanes]) {
-  Lanes xx, yy, xy, zz, s[3];
+  Lanes xx, yy, xy, zz;
   for (int l = 0; l < kCstLanes; ++l) xx[l] = trial[l].xx, yy[l] = trial[l].yy, xy[l] = trial[l].xy, zz[l] = trial[l].zz;
-  const auto ok = admissible(xx, yy, xy, zz, m, mohr_coulomb_tension_limit(m), s);
+  const auto ok = admissible(xx, yy, xy, zz, m, mohr_coulomb_tension_limit(m));
   for (int l = 0; l < kCstLanes; ++l) elastic[l] = ok[l] != 0;
 }
 
