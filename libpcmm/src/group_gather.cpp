@@ -36,9 +36,15 @@ void GroupGather::set_order(const std::vector<double>& x, const std::vector<doub
 void GroupGather::build(const std::vector<std::array<int, 3>>& tri) {
   const int ng = static_cast<int>(tri.size()), np = static_cast<int>(rank.size());
   const int nb = (np + block - 1) / block;
-  static thread_local std::vector<int> own, fill;  // scratch kept across calls
-  own.resize(ng);
-  for (int g = 0; g < ng; ++g) own[g] = owner(tri[g]);
+  // Scratch kept across calls: each group's corner places, looked up once (the lookups were most
+  // of the build), its owner and the block of its last corner.
+  static thread_local std::vector<int> places, own, last, fill;
+  places.resize(3 * static_cast<std::size_t>(ng)), own.resize(ng), last.resize(ng);
+  for (int g = 0; g < ng; ++g) {
+    const int p0 = rank[tri[g][0]], p1 = rank[tri[g][1]], p2 = rank[tri[g][2]];
+    places[3 * g] = p0, places[3 * g + 1] = p1, places[3 * g + 2] = p2;
+    own[g] = std::min(p0, std::min(p1, p2)), last[g] = std::max(p0, std::max(p1, p2)) / block;
+  }
   for (int g = 1; g < ng; ++g)
     if (own[g] < own[g - 1])
       throw std::logic_error("GroupGather: group " + std::to_string(g) + " is not in order of its owner");
@@ -49,22 +55,19 @@ void GroupGather::build(const std::vector<std::array<int, 3>>& tri) {
   // The first group owned before each block with a corner in it or beyond (groups ascend, so the
   // first one met is the least), and the ring that holds any block's reach.
   reach_start.assign(block_start.begin(), block_start.end());
-  for (int g = 0; g < ng; ++g) {
-    const int last = std::max(rank[tri[g][0]], std::max(rank[tri[g][1]], rank[tri[g][2]])) / block;
-    for (int b = own[g] / block + 1; b <= last; ++b) reach_start[b] = std::min(reach_start[b], g);
-  }
+  for (int g = 0; g < ng; ++g)
+    for (int b = own[g] / block + 1; b <= last[g]; ++b) reach_start[b] = std::min(reach_start[b], g);
   int reach = 8;
   for (int b = 0; b < nb; ++b) reach = std::max(reach, block_start[b + 1] - reach_start[b]);
   for (ring = 8; ring < reach; ring *= 2) {}
   // Each place's entries, ascending.
   entry_start.assign(np + 1, 0);
-  for (const auto& t : tri)
-    for (int c = 0; c < 3; ++c) ++entry_start[rank[t[c]] + 1];
+  for (int q = 0; q < 3 * ng; ++q) ++entry_start[places[q] + 1];
   for (int k = 0; k < np; ++k) entry_start[k + 1] += entry_start[k];
   entry.resize(entry_start[np]);
   fill.assign(entry_start.begin(), entry_start.end() - 1);
   for (int g = 0; g < ng; ++g)
-    for (int c = 0; c < 3; ++c) entry[fill[rank[tri[g][c]]]++] = 4 * g + c;
+    for (int c = 0; c < 3; ++c) entry[fill[places[3 * g + c]]++] = 4 * g + c;
 }
 
 }  // namespace cdem::pcmm
