@@ -394,7 +394,9 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
         all_ok = all_ok && h;
         if (margins) m_slack[e] = h ? element_slack(x, r, keys[e], rules, w) : -1.0, m_at[e] = now;
       });
-      for (int q = q0; q < q1; ++q) at_min = std::min(at_min, m_at[leaders[q]]), slack_min = std::min(slack_min, m_slack[leaders[q]]);
+      if (margins)
+        for (int q = q0; q < q1; ++q)
+          at_min = std::min(at_min, m_at[leaders[q]]), slack_min = std::min(slack_min, m_slack[leaders[q]]);
     }
     margin_at_min_ = at_min, margin_slack_min_ = slack_min;
   }

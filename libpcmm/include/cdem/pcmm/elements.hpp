@@ -26,9 +26,11 @@ bool element_conditions_hold(const double* x, const double* r, int a, int b, int
 // The triangle (a, b, c) rotated to start at its smallest particle: the same counter-clockwise
 // triangle, and the same for its three copies (a, b, c), (b, c, a) and (c, a, b).
 // Inline: the force groups call it for every group they rebuild.
+// Written as selects, not branches: which corner is smallest is a coin toss to the predictor.
 inline std::array<int, 3> canonical_triangle(const std::array<int, 3>& k) {
-  const int m = k[0] < k[1] ? (k[0] < k[2] ? 0 : 2) : (k[1] < k[2] ? 1 : 2);
-  return {k[m], k[(m + 1) % 3], k[(m + 2) % 3]};
+  const int a = k[0], b = k[1], c = k[2];
+  const bool b_first = !(a < b) && b < c, c_first = !(a < b && a < c) && !b_first;
+  return {b_first ? b : c_first ? c : a, b_first ? c : c_first ? a : b, b_first ? a : c_first ? b : c};
 }
 
 // Host a's counter-clockwise neighbours n_i, n_i+1 may span a triangle only when the
