@@ -300,11 +300,25 @@ TEST(PcmmSolver, GatherReorderEqualsOnEveryPathAndThreadCount) {
   Collapse skip(false, 2, soft_soil(), square(24, 60, 0.05), 16), full(true, 2, soft_soil(), square(24, 60, 0.05), 16),
       one(false, 1, soft_soil(), square(24, 60, 0.05), 16);
   for (Collapse* c : {&skip, &full, &one}) c->s.set_gather_regrowth(1.0);
+  // Every step the groups are numbered as a rebuild numbers them: by owner, then by the element
+  // that opens each group. The order made again must keep to it too, or the next step that
+  // changes nothing would keep another numbering on the skip path than the full path's rebuild
+  // (the particles' sums would run in another order). It did not, before the numbering was fixed.
+  long misnumbered = 0;
+  skip.sch.add_observer([&](const StepInfo&, const RunResult&) {
+    const auto& tri = skip.s.group_triangles();
+    const auto& opener = skip.s.group_openers();
+    for (std::size_t g = 1; g < tri.size(); ++g) {
+      const int o0 = skip.s.gather().owner(tri[g - 1]), o1 = skip.s.gather().owner(tri[g]);
+      if (o0 > o1 || (o0 == o1 && opener[g - 1] >= opener[g])) ++misnumbered;
+    }
+  });
   skip.run(300);
   full.run(300);
   one.run(300);
   RecordProperty("reorders", std::to_string(skip.s.gather_reorders()));
   EXPECT_GT(skip.s.gather_reorders(), 0);
+  EXPECT_EQ(misnumbered, 0);
   EXPECT_EQ(skip.s.gather_reorders(), full.s.gather_reorders());
   EXPECT_EQ(skip.s.elements().keys(), full.s.elements().keys());
   for (const Collapse* c : {&full, &one}) {

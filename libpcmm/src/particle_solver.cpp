@@ -306,20 +306,23 @@ void ParticleSolver::order_for_gather() {
 }
 
 void ParticleSolver::order_groups_by_owner() {
-  // After the gather's order is made again: the groups renumbered by their owner in the new
-  // order, ties kept in order, as rebuild_groups numbers them (GroupGather). Only the numbering
+  // After the gather's order is made again: the groups renumbered as rebuild_groups numbers them,
+  // by their owner in the new order, then by the element that opens each (not by their old
+  // numbers: those follow the old owners, and a step that changes nothing would then keep
+  // another numbering on the skip path than the full path's rebuild). Only the numbering
   // changes, the same way on every path, so the groups are still the same on every path.
-  // A stable counting sort by owner, then every group array gathered in the new order, into
-  // scratch kept across calls and swapped in.
+  // A counting sort by owner over the groups in the order of their openers, then every group
+  // array gathered in the new order, into scratch kept across calls and swapped in.
   const int ng = static_cast<int>(group_tri_.size()), np = size(), ne = static_cast<int>(elem_group_.size());
-  static thread_local std::vector<int> at, old_of, new_of, own;
+  static thread_local std::vector<int> at, old_of, new_of, own, by_opener;
   static thread_local std::vector<double> double_scratch;
   static thread_local std::vector<std::array<int, 3>> tri_scratch;
   static thread_local std::vector<Stress> stress_scratch;
-  at.assign(np + 1, 0), old_of.resize(ng), new_of.resize(ng), own.resize(ng);
-  for (int g = 0; g < ng; ++g) own[g] = gather_.owner(group_tri_[g]), ++at[own[g] + 1];
+  at.assign(np + 1, 0), old_of.resize(ng), new_of.resize(ng), own.resize(ng), by_opener.assign(ne, -1);
+  for (int g = 0; g < ng; ++g) own[g] = gather_.owner(group_tri_[g]), ++at[own[g] + 1], by_opener[group_key_[g]] = g;
   for (int i = 0; i < np; ++i) at[i + 1] += at[i];
-  for (int g = 0; g < ng; ++g) new_of[g] = at[own[g]]++, old_of[new_of[g]] = g;
+  for (int e = 0; e < ne; ++e)
+    if (const int g = by_opener[e]; g >= 0) new_of[g] = at[own[g]]++, old_of[new_of[g]] = g;
   // One parallel region for all the arrays (no barrier between them): where a woken thread is
   // slow to come (OMP_WAIT_POLICY=PASSIVE on this machine), each region costs.
   static thread_local std::vector<int> mult_s, n_s, key_s;

@@ -105,6 +105,10 @@ class ParticleSolver final : public Solver {
   const Charge* charge() const { return charge_.get(); }
   // The force groups' triangles (canonical corners), in group order.
   const std::vector<std::array<int, 3>>& group_triangles() const { return group_tri_; }
+  // Each group's opener: the element (in the order of elements().keys()) that opened it.
+  const std::vector<int>& group_openers() const { return group_key_; }
+  // How the groups' results reach the particles (group_gather.hpp).
+  const GroupGather& gather() const { return gather_; }
 
   // --- state ---
   ParticleSet p;
