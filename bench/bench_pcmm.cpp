@@ -20,6 +20,13 @@
 //                                     3 element forces with the gather onto the particles
 //                                     4 integration
 //                                     5 stable time step (in a run every time.dt_every steps)
+//   BM_PcmmFullRebuildPhase/<phase>/<threads>  the parts of BM_PcmmStepFullRebuild's topology
+//                                     update (its forces and integration are phases 3 and 4 above):
+//                                     0 candidate lists, skin 0
+//                                     1 touching and contact lists, every row
+//                                     2 element system update, every host's fan and every N
+//                                     3 the solver's whole topology update on the full path: 0, 1
+//                                       and 2, then the force groups and the gather layout
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -146,6 +153,36 @@ BENCHMARK(BM_PcmmPhase)
     ->ArgNames({"phase", "threads"})
     ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {1, 2}})
     ->UseRealTime();
+
+void BM_PcmmFullRebuildPhase(benchmark::State& st) {
+  set_threads(static_cast<int>(st.range(1)));
+  ParticleSolver s = make_solver(0.0, true);
+  StepInfo step;
+  step.dt = 1e-6;
+  CandidateList cand;
+  ContactLists touching, contacts;
+  ContactChanges changes;
+  ElementSystem es;
+  cand.build(s.p.x, s.p.radius, kDelta, 0.0);
+  update_contact_lists(cand, s.p.x, s.p.radius, kDelta, touching, contacts, changes);
+  es.update(s.p.x, s.p.radius, contacts, touching, changes, s.rules(), true);
+  for (auto _ : st) {
+    switch (st.range(0)) {
+      case 0: cand.build(s.p.x, s.p.radius, kDelta, 0.0); break;
+      case 1: update_contact_lists(cand, s.p.x, s.p.radius, kDelta, touching, contacts, changes); break;
+      case 2: es.update(s.p.x, s.p.radius, contacts, touching, changes, s.rules(), true); break;
+      default: s.update_topology(step); break;
+    }
+    benchmark::ClobberMemory();
+  }
+  st.counters["particle_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(s.size()) * st.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PcmmFullRebuildPhase)
+    ->ArgNames({"phase", "threads"})
+    ->ArgsProduct({{0, 1, 2, 3}, {1, 2}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // The builder's predicates over every element of the lattice (316,808 triangles), one thread:
 // 0 CGAL's filtered exact orientation (gap_below_180), 1 the same determinant in plain floating
