@@ -146,14 +146,17 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   // depend only on the history of the element set, not on when they were rebuilt, and rebuilding
   // every step (the full path) gives the same groups, in the same order, as rebuilding on change.
   // Groups are numbered by their owner in the gather's order, then in the order of their first
-  // element. Which copies share a group is decided per triangle, from its copies alone, so the
-  // triangles are done in parallel; the numbering is then a stable counting sort by owner.
+  // element (the opener). Which copies share a group is decided per triangle, from its copies
+  // alone, so the triangles are done in parallel; the numbering is then a stable counting sort by
+  // owner. The skip path decides again only the triangles that changed (below).
   // Scratch kept across rebuilds (per calling thread); only raw pointers enter parallel regions.
   using Key = ElementSystem::Key;
   static thread_local std::vector<int> old_group_tl, was_tl, other_tl, rep_tl, id_tl, mult_tl;
   static thread_local std::vector<Stress> old_stress_tl;
-  old_group_tl.swap(elem_group_);
-  old_stress_tl.swap(group_stress_);
+  static thread_local std::vector<std::array<int, 3>> old_tri_tl;
+  static thread_local std::vector<int> old_mult_tl, old_n_tl, old_key_tl;
+  old_group_tl.swap(elem_group_), old_stress_tl.swap(group_stress_), old_tri_tl.swap(group_tri_);
+  old_mult_tl.swap(group_mult_), old_n_tl.swap(group_n_), old_key_tl.swap(group_key_);
   const int* old_group = old_group_tl.data();
   const Stress* old_stress = old_stress_tl.data();
   elem_group_.resize(ne);
@@ -201,76 +204,151 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   // Per triangle, each copy's group as the element that opens it (rep, <= the copy): a survivor
   // takes that of the first survivor of its old group; a new copy (all of them have the same P11
   // mean) the first group opened so far with those bits, or its own. Each opener counts its copies.
-#pragma omp parallel for schedule(static)
-  for (int c = 0; c < nec; ++c) {
-    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
-    for (int L = b0; L < b1; ++L) {
-      if (ld[L] != L) continue;
-      int m[3];
-      const int k = copies_of(L, m);
-      Stress st{};
-      bool have_st = false;
-      for (int q = 0; q < k; ++q) {
-        const int e = m[q];
-        int r = e;
-        if (was[e] >= 0) {
-          for (int s = 0; s < q && r == e; ++s)
-            if (was[m[s]] >= 0 && old_group[was[m[s]]] == old_group[was[e]]) r = rep[m[s]];
-        } else {
-          if (!have_st) st = opening_stress(e), have_st = true;
-          for (int s = 0; s < q && r == e; ++s)
-            if (rep[m[s]] == m[s] && same_bits(opening_stress(m[s]), st)) r = m[s];
-        }
-        rep[e] = r;
-        if (r == e) mult[e] = 0;
-        ++mult[r];
+  auto open_groups = [=](int L) {
+    int m[3];
+    const int k = copies_of(L, m);
+    Stress st{};
+    bool have_st = false;
+    for (int q = 0; q < k; ++q) {
+      const int e = m[q];
+      int r = e;
+      if (was[e] >= 0) {
+        for (int s = 0; s < q && r == e; ++s)
+          if (was[m[s]] >= 0 && old_group[was[m[s]]] == old_group[was[e]]) r = rep[m[s]];
+      } else {
+        if (!have_st) st = opening_stress(e), have_st = true;
+        for (int s = 0; s < q && r == e; ++s)
+          if (rep[m[s]] == m[s] && same_bits(opening_stress(m[s]), st)) r = m[s];
       }
+      rep[e] = r;
+      if (r == e) mult[e] = 0;
+      ++mult[r];
     }
-  }
-  // Each opener's group number: by its owner in the gather's order, ties in element order (a
-  // stable counting sort), the numbering GroupGather takes, made here so that no group array is
-  // written twice.
-  static thread_local std::vector<int> at_tl;
-  at_tl.assign(np + 1, 0);
-  int* at = at_tl.data();
-  for (int e = 0; e < ne; ++e)
-    if (rep[e] == e) ++at[(id[e] = gather_.owner(kp[e])) + 1];
-  for (int i = 0; i < np; ++i) at[i + 1] += at[i];
-  const int ng = at[np];
-  for (int e = 0; e < ne; ++e)
-    if (rep[e] == e) id[e] = at[id[e]]++;
-  group_tri_.resize(ng), group_mult_.resize(ng), group_n_.resize(ng), group_key_.resize(ng), group_stress_.resize(ng);
-  group_stress_next_.resize(ng);
-  group_scale_.resize(ng);
-  std::array<int, 3>* gtri = group_tri_.data();
-  int *gmult = group_mult_.data(), *gn = group_n_.data(), *gkey = group_key_.data(), *eg = elem_group_.data();
-  Stress* gstress = group_stress_.data();
+  };
+  // A group opened by element e: its data, and its force scale (its copies times each copy's
+  // weight, 1/N (P14) or the even cover's).
   const int* nn = elems_.n().data();
-  // Element by element: its group, and where it opens one the group's data and its force scale
-  // (its copies times each copy's weight, 1/N (P14) or the even cover's).
   const bool even = cover_ == CoverRule::even;
   const double* ew = even_weight_.data();
-  double* gscale = group_scale_.data();
+  auto scale_of = [=](int e, int n) { return even ? mult[e] * ew[e] : static_cast<double>(mult[e]) / n; };
+  if (grouped_ && !full_ && !even) {
+    // The skip path: the groups of a triangle whose copies are all the ones it had (none new,
+    // none deleted) and whose N did not change are the ones it had, with the same opener (its
+    // first copy), count and stress. Only the other triangles (changed) are decided again, and
+    // their groups merged into the kept ones in the numbering of a rebuild (by owner, then opener): the
+    // kept groups are in it already, as their openers keep their order, so it is one merge. The
+    // same groups and numbering as rebuilding them all, at the cost of the changes (the rebuild of
+    // every group was a fifth of a flowing run); the exact-skip tests compare it with the full
+    // path, which rebuilds every step.
+    const int ngo = static_cast<int>(old_tri_tl.size()), neo = static_cast<int>(old_group_tl.size());
+    const int *old_mult = old_mult_tl.data(), *old_n = old_n_tl.data(), *old_key = old_key_tl.data();
+    static thread_local std::vector<int> survivors, new_of_old, new_number, changed_leaders;
+    static thread_local std::vector<char> changed;
+    static thread_local std::vector<std::pair<int, int>> fresh;  // (owner, opener) of the new groups
+    survivors.assign(ngo, 0), new_of_old.assign(neo, -1), changed.assign(ne, 0);
+    for (int e = 0; e < ne; ++e)
+      if (was[e] >= 0) ++survivors[old_group[was[e]]], new_of_old[was[e]] = e;
+    // A triangle changed if it has a new copy, lost one (some old group of it has fewer
+    // survivors than copies), or its N changed.
+    for (int e = 0; e < ne; ++e) {
+      const int g = was[e] >= 0 ? old_group[was[e]] : -1;
+      if (g < 0 || survivors[g] != old_mult[g] || old_n[g] != nn[e]) changed[ld[e]] = 1;
+    }
+    changed_leaders.clear();
+    for (int L = 0; L < ne; ++L)
+      if (changed[L] && ld[L] == L) changed_leaders.push_back(L);
+    fresh.clear();
+    for (const int L : changed_leaders) {
+      open_groups(L);
+      int m[3];
+      for (int q = 0, k = copies_of(L, m); q < k; ++q)
+        if (rep[m[q]] == m[q]) fresh.push_back({gather_.owner(kp[m[q]]), m[q]});
+    }
+    std::sort(fresh.begin(), fresh.end());
+    // The kept groups (all of their copies survive, their triangle did not change) in their old
+    // order, merged with the new ones.
+    auto kept = [&](int g) {
+      return survivors[g] == old_mult[g] && !changed[ld[new_of_old[old_key[g]]]];
+    };
+    int ng = static_cast<int>(fresh.size());
+    for (int g = 0; g < ngo; ++g) ng += kept(g);
+    resize_groups(ng);
+    new_number.assign(ngo, -1);
+    const auto* old_tri = old_tri_tl.data();
+    std::size_t f = 0;
+    int g = 0, gn = 0;
+    auto next_kept = [&] {
+      while (g < ngo && !kept(g)) ++g;
+    };
+    for (next_kept(); g < ngo || f < fresh.size(); ++gn) {
+      const bool take_old =
+          f == fresh.size() ||
+          (g < ngo && std::pair<int, int>{gather_.owner(old_tri[g]), new_of_old[old_key[g]]} < fresh[f]);
+      if (take_old) {
+        group_tri_[gn] = old_tri[g], group_mult_[gn] = old_mult[g], group_n_[gn] = old_n[g];
+        group_key_[gn] = new_of_old[old_key[g]], group_stress_[gn] = old_stress[g];
+        group_scale_[gn] = static_cast<double>(old_mult[g]) / old_n[g];
+        new_number[g] = gn;
+        ++g, next_kept();
+      } else {
+        const int e = fresh[f++].second;
+        group_tri_[gn] = canonical_triangle(kp[e]), group_mult_[gn] = mult[e], group_n_[gn] = nn[ld[e]];
+        group_key_[gn] = e, group_stress_[gn] = opening_stress(e);
+        group_scale_[gn] = scale_of(e, group_n_[gn]);
+        id[e] = gn;
+      }
+    }
+    int* eg = elem_group_.data();
+    const char* ch = changed.data();
+    const int* nb = new_number.data();
 #pragma omp parallel for schedule(static)
-  for (int c = 0; c < nec; ++c) {
-    const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
-    for (int e = b0; e < b1; ++e) {
-      const int g = id[rep[e]];
-      eg[e] = g;
-      if (rep[e] != e) continue;
-      gtri[g] = canonical_triangle(kp[e]);
-      gmult[g] = mult[e];
-      gn[g] = nn[ld[e]];
-      gkey[g] = e;
-      gstress[g] = opening_stress(e);
-      gscale[g] = even ? mult[e] * ew[e] : static_cast<double>(mult[e]) / gn[g];
+    for (int e = 0; e < ne; ++e) eg[e] = ch[ld[e]] ? id[rep[e]] : nb[old_group[was[e]]];
+  } else {
+#pragma omp parallel for schedule(static)
+    for (int c = 0; c < nec; ++c) {
+      const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+      for (int L = b0; L < b1; ++L)
+        if (ld[L] == L) open_groups(L);
+    }
+    // Each opener's group number: by its owner in the gather's order, ties in element order (a
+    // stable counting sort), the numbering GroupGather takes, made here so that no group array is
+    // written twice.
+    static thread_local std::vector<int> at_tl;
+    at_tl.assign(np + 1, 0);
+    int* at = at_tl.data();
+    for (int e = 0; e < ne; ++e)
+      if (rep[e] == e) ++at[(id[e] = gather_.owner(kp[e])) + 1];
+    for (int i = 0; i < np; ++i) at[i + 1] += at[i];
+    const int ng = at[np];
+    for (int e = 0; e < ne; ++e)
+      if (rep[e] == e) id[e] = at[id[e]]++;
+    resize_groups(ng);
+    std::array<int, 3>* gtri = group_tri_.data();
+    int *gmult = group_mult_.data(), *gn = group_n_.data(), *gkey = group_key_.data(), *eg = elem_group_.data();
+    Stress* gstress = group_stress_.data();
+    double* gscale = group_scale_.data();
+    // Element by element: its group, and where it opens one the group's data.
+#pragma omp parallel for schedule(static)
+    for (int c = 0; c < nec; ++c) {
+      const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+      for (int e = b0; e < b1; ++e) {
+        const int g = id[rep[e]];
+        eg[e] = g;
+        if (rep[e] != e) continue;
+        gtri[g] = canonical_triangle(kp[e]);
+        gmult[g] = mult[e];
+        gn[g] = nn[ld[e]];
+        gkey[g] = e;
+        gstress[g] = opening_stress(e);
+        gscale[g] = scale_of(e, gn[g]);
+      }
     }
   }
   order_for_gather();
   // An inert group of a charge (charge.hpp) has no force.
   if (charge_) charge_->classify(group_tri_, p);
   if (charge_)
-    for (int g = 0; g < ng; ++g)
+    for (int g = 0; g < static_cast<int>(group_tri_.size()); ++g)
       if (charge_->kind(g) == GroupKind::inert) group_scale_[g] = 0.0;
   // Each particle's element count (copies included), from its gather entries. Only rock groups
   // enter the particle means (P15, P16): a charge particle's stress is its rock's.
@@ -286,6 +364,11 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     elem_count_[gather_.particle_at[at]] = m;
   }
   grouped_ = true;
+}
+
+void ParticleSolver::resize_groups(int ng) {
+  group_tri_.resize(ng), group_mult_.resize(ng), group_n_.resize(ng), group_key_.resize(ng);
+  group_stress_.resize(ng), group_stress_next_.resize(ng), group_scale_.resize(ng);
 }
 
 void ParticleSolver::order_for_gather() {

@@ -117,6 +117,7 @@ class ParticleSolver final : public Solver {
 
  private:
   void rebuild_groups(const std::vector<ElementSystem::Key>& old_keys);
+  void resize_groups(int groups);  // every group array
   void order_for_gather();
   void order_groups_by_owner();
   template <MaterialModel M>
