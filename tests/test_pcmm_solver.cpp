@@ -248,10 +248,16 @@ TEST(PcmmSolver, ExactSkipEqualsFullRebuild) {
   RecordProperty("element_changes", std::to_string(skip.element_changes));
   RecordProperty("hosts_evaluated_skip_full", std::to_string(skip.hosts_evaluated) + " " + std::to_string(full.hosts_evaluated));
   RecordProperty("checks_evaluated_skip_full", std::to_string(skip.checks_evaluated) + " " + std::to_string(full.checks_evaluated));
+  RecordProperty("triangles_grouped_skip_full",
+                 std::to_string(skip.s.triangles_grouped()) + " " + std::to_string(full.s.triangles_grouped()));
   EXPECT_GT(skip.element_changes, 20);  // the topology really changed
   // The displacement margins (travel.hpp) left tests unevaluated on the skip path.
   EXPECT_LT(skip.hosts_evaluated, full.hosts_evaluated);
   EXPECT_LT(skip.checks_evaluated, full.checks_evaluated);
+  // The skip path groups again only the triangles that changed: measured 21,480 against 816,760
+  // (2.6%), with the set changed at 1509 of the 2000 steps. Grouping every triangle at each of
+  // those changes would come to about three quarters of the full path's count.
+  EXPECT_LT(skip.s.triangles_grouped(), 0.1 * full.s.triangles_grouped());
   EXPECT_EQ(skip.s.elements().keys(), full.s.elements().keys());
   EXPECT_EQ(skip.s.elements().n(), full.s.elements().n());
   EXPECT_TRUE(same_bits(skip.s.p.x, full.s.p.x));

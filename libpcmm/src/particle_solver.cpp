@@ -258,6 +258,7 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     for (int L = 0; L < ne; ++L)
       if (changed[L] && ld[L] == L) changed_leaders.push_back(L);
     fresh.clear();
+    triangles_grouped_ += static_cast<long>(changed_leaders.size());
     for (const int L : changed_leaders) {
       open_groups(L);
       int m[3];
@@ -304,12 +305,14 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
 #pragma omp parallel for schedule(static)
     for (int e = 0; e < ne; ++e) eg[e] = ch[ld[e]] ? id[rep[e]] : nb[old_group[was[e]]];
   } else {
-#pragma omp parallel for schedule(static)
+    long grouped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : grouped)
     for (int c = 0; c < nec; ++c) {
       const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
       for (int L = b0; L < b1; ++L)
-        if (ld[L] == L) open_groups(L);
+        if (ld[L] == L) open_groups(L), ++grouped;
     }
+    triangles_grouped_ += grouped;
     // Each opener's group number: by its owner in the gather's order, ties in element order (a
     // stable counting sort), the numbering GroupGather takes, made here so that no group array is
     // written twice.

@@ -109,6 +109,9 @@ class ParticleSolver final : public Solver {
   const std::vector<int>& group_openers() const { return group_key_; }
   // How the groups' results reach the particles (group_gather.hpp).
   const GroupGather& gather() const { return gather_; }
+  // Triangles whose copies were grouped, summed over every rebuild of the groups so far (the full
+  // path groups all of them at every step, the skip path only the changed ones).
+  long triangles_grouped() const { return triangles_grouped_; }
 
   // --- state ---
   ParticleSet p;
@@ -152,7 +155,7 @@ class ParticleSolver final : public Solver {
   GroupGather gather_;                // how the groups' results reach the particles
   int ordered_ring_ = 0;              // the gather's ring when its order was made
   double regrowth_ = 4;
-  long reorders_ = 0;
+  long reorders_ = 0, triangles_grouped_ = 0;
   std::vector<double> block_plastic_; // plastic work per block, added in block order
   std::vector<int> elem_count_;       // per particle: its rock elements (copies included)
   std::vector<Stress> particle_stress_old_;  // StressMemory::particles only
