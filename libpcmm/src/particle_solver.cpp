@@ -235,11 +235,11 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     // The skip path: the groups of a triangle whose copies are all the ones it had (none new,
     // none deleted) and whose N did not change are the ones it had, with the same opener (its
     // first copy), count and stress. Only the other triangles (changed) are decided again, and
-    // their groups merged into the kept ones in the numbering of a rebuild (by owner, then opener): the
-    // kept groups are in it already, as their openers keep their order, so it is one merge. The
-    // same groups and numbering as rebuilding them all, at the cost of the changes (the rebuild of
-    // every group was a fifth of a flowing run); the exact-skip tests compare it with the full
-    // path, which rebuilds every step.
+    // their groups merged into the kept ones in the numbering of a rebuild (by owner, then
+    // opener): the kept groups are in it already, as their openers keep their order, so it is one
+    // merge. The same groups and numbering as rebuilding them all, at the cost of the changes
+    // (the rebuild of every group was a fifth of a flowing run); the exact-skip tests compare it
+    // with the full path, which rebuilds every step.
     const int ngo = static_cast<int>(old_tri_tl.size()), neo = static_cast<int>(old_group_tl.size());
     const int *old_mult = old_mult_tl.data(), *old_n = old_n_tl.data(), *old_key = old_key_tl.data();
     static thread_local std::vector<int> survivors, new_of_old, new_number, changed_leaders;
