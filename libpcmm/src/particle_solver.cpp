@@ -204,8 +204,8 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
   // Per triangle, each copy's group as the element that opens it (rep, <= the copy): a survivor
   // takes that of the first survivor of its old group; a new copy (all of them have the same P11
   // mean) the first group opened so far with those bits, or its own. Each opener counts its copies.
-  auto open_groups = [=](int L) {
-    int m[3];
+  // The copies go to m (in increasing index), their count is returned.
+  auto open_groups = [=](int L, int m[3]) {
     const int k = copies_of(L, m);
     Stress st{};
     bool have_st = false;
@@ -224,13 +224,14 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
       if (r == e) mult[e] = 0;
       ++mult[r];
     }
+    return k;
   };
-  // A group opened by element e: its data, and its force scale (its copies times each copy's
-  // weight, 1/N (P14) or the even cover's).
+  // A group's force scale: its copies times each copy's weight, 1/N (P14) or the even cover's
+  // (that of e, its opener).
   const int* nn = elems_.n().data();
   const bool even = cover_ == CoverRule::even;
   const double* ew = even_weight_.data();
-  auto scale_of = [=](int e, int n) { return even ? mult[e] * ew[e] : static_cast<double>(mult[e]) / n; };
+  auto scale_of = [=](int copies, int n, int e) { return even ? copies * ew[e] : static_cast<double>(copies) / n; };
   if (grouped_ && !full_ && !even) {
     // The skip path: the groups of a triangle whose copies are all the ones it had (none new,
     // none deleted) and whose N did not change are the ones it had, with the same opener (its
@@ -260,9 +261,8 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     fresh.clear();
     triangles_grouped_ += static_cast<long>(changed_leaders.size());
     for (const int L : changed_leaders) {
-      open_groups(L);
       int m[3];
-      for (int q = 0, k = copies_of(L, m); q < k; ++q)
+      for (int q = 0, k = open_groups(L, m); q < k; ++q)
         if (rep[m[q]] == m[q]) fresh.push_back({gather_.owner(kp[m[q]]), m[q]});
     }
     std::sort(fresh.begin(), fresh.end());
@@ -286,16 +286,16 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
           f == fresh.size() ||
           (g < ngo && std::pair<int, int>{gather_.owner(old_tri[g]), new_of_old[old_key[g]]} < fresh[f]);
       if (take_old) {
+        const int e = new_of_old[old_key[g]];
         group_tri_[gn] = old_tri[g], group_mult_[gn] = old_mult[g], group_n_[gn] = old_n[g];
-        group_key_[gn] = new_of_old[old_key[g]], group_stress_[gn] = old_stress[g];
-        group_scale_[gn] = static_cast<double>(old_mult[g]) / old_n[g];
+        group_key_[gn] = e, group_stress_[gn] = old_stress[g], group_scale_[gn] = scale_of(old_mult[g], old_n[g], e);
         new_number[g] = gn;
         ++g, next_kept();
       } else {
         const int e = fresh[f++].second;
         group_tri_[gn] = canonical_triangle(kp[e]), group_mult_[gn] = mult[e], group_n_[gn] = nn[ld[e]];
         group_key_[gn] = e, group_stress_[gn] = opening_stress(e);
-        group_scale_[gn] = scale_of(e, group_n_[gn]);
+        group_scale_[gn] = scale_of(mult[e], group_n_[gn], e);
         id[e] = gn;
       }
     }
@@ -310,7 +310,7 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
     for (int c = 0; c < nec; ++c) {
       const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
       for (int L = b0; L < b1; ++L)
-        if (ld[L] == L) open_groups(L), ++grouped;
+        if (int m[3]; ld[L] == L) open_groups(L, m), ++grouped;
     }
     triangles_grouped_ += grouped;
     // Each opener's group number: by its owner in the gather's order, ties in element order (a
@@ -343,7 +343,7 @@ void ParticleSolver::rebuild_groups(const std::vector<ElementSystem::Key>& old_k
         gn[g] = nn[ld[e]];
         gkey[g] = e;
         gstress[g] = opening_stress(e);
-        gscale[g] = scale_of(e, gn[g]);
+        gscale[g] = scale_of(mult[e], gn[g], e);
       }
     }
   }
