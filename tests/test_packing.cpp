@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "cdem/fem/errors.hpp"
+#include "cdem/pcmm/band_order.hpp"
 #include "cdem/pcmm/packing.hpp"
 
 namespace {
@@ -184,7 +185,30 @@ TEST(RandomPacking, FingerprintIsPinned) {
     }
   std::printf("fingerprint: %zu discs, hash 0x%016llx\n", d.size(), static_cast<unsigned long long>(h));
   EXPECT_EQ(d.size(), 691u);
-  EXPECT_EQ(h, 0xfcb21edda38ed1baull);
+  EXPECT_EQ(h, 0x993f5f94ea9534c2ull);  // since the discs are numbered in band order (before: 0xfcb21edda38ed1ba)
+}
+
+// The discs come numbered in band order (band_order.hpp), not in the order the generator made
+// them (the boundary ring first, the gap fillers last): the order is the band order of the discs
+// themselves, and so touching discs are near in index. In the generator's order the widest index
+// gap between touching discs of this packing was 643 of 691; in band order it is 43.
+TEST(RandomPacking, NumberedInBandOrder) {
+  const auto d = pk::random_packing(0, 0, 1, 0.5, 0.01, 0.02, 42);
+  std::vector<double> x, r;
+  for (const Disc& q : d) x.push_back(q.x), x.push_back(q.y), r.push_back(q.r);
+  const std::vector<int> order = pk::band_order(x, r);
+  for (int k = 0; k < static_cast<int>(order.size()); ++k) ASSERT_EQ(order[k], k) << "place " << k;
+  // The widest index gap between touching discs. Strips are one median diameter (about 0.03 m)
+  // thick and run along the 0.5 m side, about 17 discs each; touching discs (centres at most
+  // 2 rmax = 0.04 m apart) are at most two strips apart, so under three strips' worth plus the
+  // strips' spread: 100 bounds that with room, and is far below the generator order's 643.
+  int widest = 0;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    for (std::size_t j = i + 1; j < d.size(); ++j)
+      if (std::hypot(d[j].x - d[i].x, d[j].y - d[i].y) < 1.01 * (d[i].r + d[j].r))
+        widest = std::max(widest, static_cast<int>(j - i));
+  std::printf("widest index gap between touching discs: %d of %zu\n", widest, d.size());
+  EXPECT_LT(widest, 100);
 }
 
 // The properties every random packing must have, whatever the rectangle and radii:

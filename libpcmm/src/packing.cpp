@@ -64,6 +64,7 @@
 #include <vector>
 
 #include "cdem/fem/errors.hpp"
+#include "cdem/pcmm/band_order.hpp"
 
 // Bit-reproducibility across machines also needs a*b + c rounded twice, as written: forbid the
 // compiler to fuse it into one fused multiply-add, which it does by default wherever the target
@@ -172,7 +173,15 @@ class RandomPacker {
     build_ring();
     advance_front();
     fill_gaps();
-    return std::move(d_);
+    // Numbered in band order (band_order.hpp), not in the order they were made (the boundary
+    // ring first, the gap fillers last): then a disc's neighbours are near it in memory too,
+    // which every per-particle loop of a run reads them by.
+    std::vector<double> x(2 * d_.size()), r(d_.size());
+    for (std::size_t i = 0; i < d_.size(); ++i) x[2 * i] = d_[i].x, x[2 * i + 1] = d_[i].y, r[i] = d_[i].r;
+    std::vector<Disc> sorted;
+    sorted.reserve(d_.size());
+    for (const int i : band_order(x, r)) sorted.push_back(d_[i]);
+    return sorted;
   }
 
  private:

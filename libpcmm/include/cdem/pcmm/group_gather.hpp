@@ -34,7 +34,7 @@ struct GroupGather {
   std::vector<int> entry;
   int ring = 8;  // groups a thread keeps: a power of two, at least any block's reach
 
-  // The band order from positions x (2 per particle) and radii.
+  // The band order (band_order.hpp) from positions x (2 per particle) and radii.
   void set_order(const std::vector<double>& x, const std::vector<double>& radius);
   // A group's owner: the place of its first corner in the order.
   int owner(const std::array<int, 3>& t) const { return std::min(rank[t[0]], std::min(rank[t[1]], rank[t[2]])); }

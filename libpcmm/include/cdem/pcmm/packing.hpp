@@ -29,7 +29,8 @@ constexpr int cross_count(int nx, int ny) { return (ny + 1) / 2 * nx + ny / 2 * 
 // than overlap_tol * (ri + rj). The discs of the boundary ring are centred on the sides (and
 // overhang them), so the element system joining centres spans the rectangle; every other disc
 // lies inside, its centre at least r from each side. Radii are drawn uniformly, then shrunk to
-// fit pockets, so small radii are somewhat more frequent. Throws InputError for rmin <= 0,
+// fit pockets, so small radii are somewhat more frequent. The discs come numbered in band order
+// (band_order.hpp), so that neighbours are near in memory. Throws InputError for rmin <= 0,
 // rmax < rmin, a side shorter than 2 rmax, or overlap_tol outside [0, 1). See packing.cpp for
 // the algorithm and why.
 std::vector<Disc> random_packing(double x0, double y0, double Lx, double Ly, double rmin, double rmax,
