@@ -92,7 +92,9 @@ TEST(GroupGather, BlocksReachesAndEntriesMatchBruteForce) {
     for (int e = gg.entry_start[k]; e < gg.entry_start[k + 1]; ++e) {
       const int g = gg.entry[e] >> 2, c = gg.entry[e] & 3;
       EXPECT_EQ(tri[g][c], i) << "particle " << i;
-      if (e > gg.entry_start[k]) EXPECT_LT(gg.entry[e - 1] >> 2, g) << "particle " << i;
+      if (e > gg.entry_start[k]) {
+        EXPECT_LT(gg.entry[e - 1] >> 2, g) << "particle " << i;
+      }
     }
     entries += count;
   }
