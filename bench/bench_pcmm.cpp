@@ -6,9 +6,11 @@
 //   BM_PcmmStep/<threads>             a whole scheduler step, no contact change (100 steps per
 //                                     iteration, so the stable step is recomputed every 10 as in
 //                                     a run)
-//   BM_PcmmStepFullRebuild/<threads>  a whole step that rebuilds everything every step: candidate
-//                                     lists (skin 0), touching and contact lists, every host's fan,
-//                                     every N and the force groups
+//   BM_PcmmStepFullRebuild/<threads>/<skin>  a whole step that rebuilds the touching and contact
+//                                     lists, every host's fan, every N and the force groups every
+//                                     step; skin 0: the candidate lists too, every step (everything
+//                                     from scratch); skin 1: the candidate lists with the runs' skin,
+//                                     rebuilt only when a particle moved half of it (never here)
 //   BM_FemStepSameNodes/<threads>     a whole FEM block step at about the same node count: 200 x 200
 //                                     cells, 40,401 nodes, 80,000 triangles, elastic
 //   BM_BuilderPredicate/<predicate>   the cost of the builder's exact predicates (see below)
@@ -96,7 +98,7 @@ BENCHMARK(BM_PcmmStep)->ArgNames({"threads"})->Arg(1)->Arg(2)->UseRealTime()->Un
 
 void BM_PcmmStepFullRebuild(benchmark::State& st) {
   set_threads(static_cast<int>(st.range(0)));
-  ParticleSolver s = make_solver(0.0, true);
+  ParticleSolver s = make_solver(st.range(1) ? kSkin : 0.0, true);
   const long builds = s.candidates().builds();
   constexpr int steps = 20;
   run_steps(st, s, s.size(), steps, "particle_steps_per_s");
@@ -104,7 +106,11 @@ void BM_PcmmStepFullRebuild(benchmark::State& st) {
   st.counters["candidate_rebuilds_per_step"] =
       static_cast<double>(s.candidates().builds() - builds) / (steps * static_cast<double>(st.iterations()));
 }
-BENCHMARK(BM_PcmmStepFullRebuild)->ArgNames({"threads"})->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PcmmStepFullRebuild)
+    ->ArgNames({"threads", "skin"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_FemStepSameNodes(benchmark::State& st) {
   set_threads(static_cast<int>(st.range(0)));
