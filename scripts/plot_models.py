@@ -95,7 +95,6 @@ def uniaxial_compression(rs, ax):
         ax[0].plot(1e3 * strain, 1e-6 * stress, color=c, ls=ls,
                    label=f"{label(s)}: plateau {v.get('plateau_stress_mpa', float('nan')):.2f} MPa")
     ax[0].set(xlabel="axial strain (1e-3)", ylabel="mean axial stress (MPa)", title="Fig. 13: stress-strain")
-    ax[1].axis("off")
 
 
 def main():
@@ -103,7 +102,9 @@ def main():
         sys.exit(__doc__)
     case, png, dirs = sys.argv[1], sys.argv[2], sys.argv[3:]
     rs = runs(dirs)
-    fig, ax = plt.subplots(1, 2, figsize=(13, 5))
+    panels = 1 if case == "uniaxial_compression" else 2  # case B has one figure, the others two
+    fig, ax = plt.subplots(1, panels, figsize=(6.5 * panels, 5), squeeze=False)
+    ax = ax[0]
     {"gravity_column": gravity_column, "wave_bar": wave_bar, "uniaxial_compression": uniaxial_compression}[case](rs, ax)
     for a in ax:
         if a.has_data():
