@@ -3,8 +3,8 @@
 //
 // The gather takes the particles in bands (set_order): strips across the body's longer side, a
 // particle diameter thick, each walked along the strip, so that a group's corners are close in
-// that order whatever order the particles were made in (a random packing starts with its
-// boundary ring). A group's owner is its corner that comes first; groups come numbered by owner,
+// that order whatever order the particles come in (generated packings come in rows or bands,
+// a particle file in its own order). A group's owner is its corner that comes first; groups come numbered by owner,
 // so a particle's groups are all owned by it or by particles before it, and a block of particles
 // is complete once the groups it owns are computed. The step computes a block's groups, then each
 // particle of the block adds the results of its groups in one fixed order (ascending), storing
