@@ -22,6 +22,8 @@ std::vector<int> band_order(const std::vector<double>& x, const std::vector<doub
   const double thick = r[np / 2] > 0 ? 2 * r[np / 2] : 1.0;
   std::vector<long> strip(np);
   for (int i = 0; i < np; ++i) strip[i] = std::lround(std::floor((x[2 * i + across] - lo[across]) / thick + 0.5));
+  // Only comparisons, one division and a floor: the same order on any IEEE-754 machine, as the
+  // random packings need (tests/test_packing.cpp pins one, order included).
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     if (strip[a] != strip[b]) return strip[a] < strip[b];
     if (x[2 * a + along] != x[2 * b + along]) return x[2 * a + along] < x[2 * b + along];

@@ -3,15 +3,15 @@
 //
 // The gather takes the particles in bands (set_order): strips across the body's longer side, a
 // particle diameter thick, each walked along the strip, so that a group's corners are close in
-// that order whatever order the particles come in (generated packings come in rows or bands,
-// a particle file in its own order). A group's owner is its corner that comes first; groups come numbered by owner,
-// so a particle's groups are all owned by it or by particles before it, and a block of particles
-// is complete once the groups it owns are computed. The step computes a block's groups, then each
-// particle of the block adds the results of its groups in one fixed order (ascending), storing
-// nothing into another particle: the sums are the same on any number of threads. A thread that
-// starts at block b also computes the groups owned before b that reach into it, so no thread
-// reads what another writes. Results live in a ring per thread, large enough for the groups any
-// one block reads, so they stay in cache.
+// that order whatever order the particles come in (generated packings come in rows or bands, a
+// particle file in its own order). A group's owner is its corner that comes first; groups come
+// numbered by owner, so a particle's groups are all owned by it or by particles before it, and a
+// block of particles is complete once the groups it owns are computed. The step computes a
+// block's groups, then each particle of the block adds the results of its groups in one fixed
+// order (ascending), storing nothing into another particle: the sums are the same on any number
+// of threads. A thread that starts at block b also computes the groups owned before b that reach
+// into it, so no thread reads what another writes. Results live in a ring per thread, large
+// enough for the groups any one block reads, so they stay in cache.
 //
 // The order is made from the positions at the start. In a body that flows, the reach grows, and
 // the ring with it; the solver then makes the order again from the positions of the moment
