@@ -11,6 +11,12 @@
 //                                     step; skin 0: the candidate lists too, every step (everything
 //                                     from scratch); skin 1: the candidate lists with the runs' skin,
 //                                     rebuilt only when a particle moved half of it (never here)
+//   BM_PcmmFlow/<threads>             a flowing step: a 200 x 200 water column (the same lattice,
+//                                     G = 0, K = rho (10 sqrt(g H))^2 with overlap springs k = K) on
+//                                     a fixed floor four times its width, collapsing under gravity;
+//                                     timed from step 300 on, when its corners have begun to slump
+//                                     and most steps change the contact set (the counter
+//                                     topology_changed is the fraction of timed steps that did)
 //   BM_FemStepSameNodes/<threads>     a whole FEM block step at about the same node count: 200 x 200
 //                                     cells, 40,401 nodes, 80,000 triangles, elastic
 //   BM_BuilderPredicate/<predicate>   the cost of the builder's exact predicates (see below)
@@ -32,6 +38,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <memory>
 
 #include "cdem/fem/block_solver.hpp"
 #include "cdem/fem/parallel.hpp"
@@ -111,6 +118,54 @@ BENCHMARK(BM_PcmmStepFullRebuild)
     ->ArgsProduct({{1, 2}, {0, 1}})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// The collapsing column of BM_PcmmFlow, after `warmup` steps.
+struct Flow {
+  std::unique_ptr<ParticleSolver> s;
+  Scheduler sch;
+  long steps = 0, changed = 0;
+};
+
+void BM_PcmmFlow(benchmark::State& st) {
+  set_threads(static_cast<int>(st.range(0)));
+  constexpr int kSide = 200, kFloor = 4 * kSide;
+  constexpr double g = 9.81, H = 2 * kR * kSide;
+  Material water;
+  water.model = MaterialModel::water;
+  water.rho = 1000;
+  water.K = water.rho * 100 * g * H;  // sound speed ten times the collapse's sqrt(g H)
+  water.G = 0;
+  // The floor: two rows of fixed particles under the column, from its left side to four widths
+  // away; the column stands on it at its left end.
+  std::vector<Disc> d = regular_packing(kR, kR, kFloor, 2, kR);
+  const int floor = static_cast<int>(d.size());
+  for (const Disc& c : regular_packing(kR, 5 * kR, kSide, kSide, kR)) d.push_back(c);
+  Flow f;
+  f.s = std::make_unique<ParticleSolver>("column", water, d, kDelta, kSkin);
+  f.s->set_overlap_springs({water.K, 0});
+  f.s->set_gravity(0, -g);
+  for (int i = 0; i < floor; ++i) f.s->fix(i, 0), f.s->fix(i, 1);
+  f.s->finalize();
+  f.sch.add(f.s.get());
+  f.sch.add_observer([&f](const StepInfo&, const RunResult&) {
+    const ContactChanges& c = f.s->contact_changes();
+    ++f.steps, f.changed += c.any_touching || c.any_contacts;
+  });
+  RunControl rc;
+  rc.t_end = 1e9;
+  rc.energy_guard = 0;
+  rc.max_steps = 300;
+  f.sch.run(rc);  // the flow begins
+  f.steps = f.changed = 0;
+  constexpr int steps = 20;
+  rc.max_steps = steps;
+  for (auto _ : st) f.sch.run(rc);
+  st.counters["particle_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(f.s->size()) * steps * st.iterations(), benchmark::Counter::kIsRate);
+  st.counters["topology_changed"] = static_cast<double>(f.changed) / std::max(1L, f.steps);
+  st.counters["elements"] = f.s->elements().size();
+}
+BENCHMARK(BM_PcmmFlow)->ArgNames({"threads"})->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_FemStepSameNodes(benchmark::State& st) {
   set_threads(static_cast<int>(st.range(0)));
