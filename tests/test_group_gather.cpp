@@ -1,4 +1,4 @@
-// GroupGather (group_gather.hpp): the band order, and the blocks, reaches and per-place entries
+// GroupGather (group_gather.hpp): the band order, and the tiles, reaches and per-place entries
 // that let each particle gather its groups' results, checked against brute force.
 #include <gtest/gtest.h>
 
@@ -38,8 +38,8 @@ TEST(GroupGather, BandOrderCutsStripsAcrossTheLongerSide) {
 
 TEST(GroupGather, BlocksReachesAndEntriesMatchBruteForce) {
   // Triangles of three distinct particles under a scrambled order, of spans up to 700 places:
-  // wider than a block, so that some reach back over more than one block.
-  const int np = 5 * GroupGather{}.block + 77;
+  // wider than a tile, so that some reach back over more than one tile.
+  const int np = 5 * GroupGather{}.tile + 77;
   std::mt19937 rng(11);
   GroupGather gg;
   gg.particle_at.resize(np), gg.rank.resize(np);
@@ -58,30 +58,30 @@ TEST(GroupGather, BlocksReachesAndEntriesMatchBruteForce) {
   EXPECT_THROW(gg.build(tri), std::logic_error);
   std::stable_sort(tri.begin(), tri.end(), [&](const auto& s, const auto& t) { return gg.owner(s) < gg.owner(t); });
   gg.build(tri);
-  const int ng = static_cast<int>(tri.size()), nb = gg.num_blocks(), B = GroupGather{}.block;
+  const int ng = static_cast<int>(tri.size()), nb = gg.num_tiles(), B = GroupGather{}.tile;
   ASSERT_EQ(nb, (np + B - 1) / B);
   auto last_place = [&](const std::array<int, 3>& t) {
     return std::max({gg.rank[t[0]], gg.rank[t[1]], gg.rank[t[2]]});
   };
 
-  // Blocks own the groups of their owners; a block's reach is the first group owned before it
+  // Tiles own the groups of their owners; a tile's reach is the first group owned before it
   // with a corner in it or beyond.
   for (int b = 0; b <= nb; ++b) {
     int start = ng;
     for (int g = ng - 1; g >= 0; --g)
       if (gg.owner(tri[g]) >= b * B) start = g;
-    EXPECT_EQ(gg.block_start[b], start) << "block " << b;
+    EXPECT_EQ(gg.tile_start[b], start) << "tile " << b;
   }
   for (int b = 0; b < nb; ++b) {
-    int reach = gg.block_start[b];
-    for (int g = 0; g < gg.block_start[b]; ++g)
+    int reach = gg.tile_start[b];
+    for (int g = 0; g < gg.tile_start[b]; ++g)
       if (last_place(tri[g]) >= b * B) reach = std::min(reach, g);
-    EXPECT_EQ(gg.reach_start[b], reach) << "block " << b;
-    EXPECT_GE(gg.ring, gg.block_start[b + 1] - reach) << "block " << b;
+    EXPECT_EQ(gg.reach_start[b], reach) << "tile " << b;
+    EXPECT_GE(gg.ring, gg.tile_start[b + 1] - reach) << "tile " << b;
   }
   EXPECT_EQ(gg.ring & (gg.ring - 1), 0) << "the ring is addressed by a mask";
-  EXPECT_GT(gg.reach_start[1], 0);                   // groups before block 1 that do not reach it
-  EXPECT_LT(gg.reach_start[1], gg.block_start[1]);  // and some that do
+  EXPECT_GT(gg.reach_start[1], 0);                   // groups before tile 1 that do not reach it
+  EXPECT_LT(gg.reach_start[1], gg.tile_start[1]);  // and some that do
   // Entries: each place's particle's groups, each corner once, ascending.
   long entries = 0;
   for (int k = 0; k < np; ++k) {

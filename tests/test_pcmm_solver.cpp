@@ -182,11 +182,11 @@ struct Collapse {
   Scheduler sch;
   long element_changes = 0, hosts_evaluated = 0, checks_evaluated = 0;
   Collapse(bool full, int threads, const Material& m = soft_soil(), std::vector<Disc> discs = square(12, 30, 0.05),
-           int gather_block = 0)
+           int gather_tile = 0)
       : s("column", m, std::move(discs), 0.05, 0.01) {
     set_threads(threads);
     s.set_full_rebuild(full);
-    if (gather_block > 0) s.set_gather_block(gather_block);
+    if (gather_tile > 0) s.set_gather_tile(gather_tile);
     s.set_gravity(0, -9.81);
     for (int i = 0; i < s.size(); ++i) {
       if (s.p.x0[2 * i + 1] < 0.06) s.fix(i, 0), s.fix(i, 1);
@@ -335,14 +335,14 @@ TEST(PcmmSolver, GatherReorderEqualsOnEveryPathAndThreadCount) {
 }
 
 // Forces are gathered, not scattered: 1, 2 and 3 threads give the same bits. Each body spans
-// three or four gather blocks (GroupGather::block), so that a thread starts inside the set and
-// computes the groups that reach into its first block itself: a column of 24 x 60 = 1440
+// three or four gather tiles (GroupGather::tile), so that a thread starts inside the set and
+// computes the groups that reach into its first tile itself: a column of 24 x 60 = 1440
 // particles, and a random packing (whose gather order is not its index order: it starts with its
 // boundary ring).
 TEST(PcmmSolver, OneTwoAndThreeThreadsGiveIdenticalResults) {
   for (const bool lattice : {true, false}) {
     auto discs = [&] { return lattice ? square(24, 60, 0.05) : random_packing(0, 0, 1.2, 2.0, 0.018, 0.03, 3); };
-    ASSERT_GT(discs().size(), 2u * GroupGather{}.block);
+    ASSERT_GT(discs().size(), 2u * GroupGather{}.tile);
     Collapse one(false, 1, soft_soil(), discs()), two(false, 2, soft_soil(), discs()), three(false, 3, soft_soil(), discs());
     const long steps = lattice ? 500 : 200;
     one.run(steps);

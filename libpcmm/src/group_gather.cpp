@@ -16,30 +16,30 @@ void GroupGather::set_order(const std::vector<double>& x, const std::vector<doub
 
 void GroupGather::build(const std::vector<std::array<int, 3>>& tri) {
   const int ng = static_cast<int>(tri.size()), np = static_cast<int>(rank.size());
-  const int nb = (np + block - 1) / block;
-  // Scratch kept across calls: each group's corner places, looked up once (the lookups were most
-  // of the build), its owner and the block of its last corner.
-  static thread_local std::vector<int> places, own, last, fill;
+  const int nb = (np + tile - 1) / tile;
+  // Each group's corner places, looked up once (the lookups were most of the build), its owner and
+  // the tile of its last corner.
+  auto &places = places_, &own = own_, &last = last_, &fill = fill_;
   places.resize(3 * static_cast<std::size_t>(ng)), own.resize(ng), last.resize(ng);
   for (int g = 0; g < ng; ++g) {
     const int p0 = rank[tri[g][0]], p1 = rank[tri[g][1]], p2 = rank[tri[g][2]];
     places[3 * g] = p0, places[3 * g + 1] = p1, places[3 * g + 2] = p2;
-    own[g] = std::min(p0, std::min(p1, p2)), last[g] = std::max(p0, std::max(p1, p2)) / block;
+    own[g] = std::min(p0, std::min(p1, p2)), last[g] = std::max(p0, std::max(p1, p2)) / tile;
   }
   for (int g = 1; g < ng; ++g)
     if (own[g] < own[g - 1])
       throw std::logic_error("GroupGather: group " + std::to_string(g) + " is not in order of its owner");
-  // Blocks: the first group owned by each (a search over the sorted owners).
-  block_start.resize(nb + 1);
+  // Tiles: the first group owned by each (a search over the sorted owners).
+  tile_start.resize(nb + 1);
   for (int b = 0; b <= nb; ++b)
-    block_start[b] = static_cast<int>(std::lower_bound(own.begin(), own.end(), b * block) - own.begin());
-  // The first group owned before each block with a corner in it or beyond (groups ascend, so the
-  // first one met is the least), and the ring that holds any block's reach.
-  reach_start.assign(block_start.begin(), block_start.end());
+    tile_start[b] = static_cast<int>(std::lower_bound(own.begin(), own.end(), b * tile) - own.begin());
+  // The first group owned before each tile with a corner in it or beyond (groups ascend, so the
+  // first one met is the least), and the ring that holds any tile's reach.
+  reach_start.assign(tile_start.begin(), tile_start.end());
   for (int g = 0; g < ng; ++g)
-    for (int b = own[g] / block + 1; b <= last[g]; ++b) reach_start[b] = std::min(reach_start[b], g);
+    for (int b = own[g] / tile + 1; b <= last[g]; ++b) reach_start[b] = std::min(reach_start[b], g);
   int reach = 8;
-  for (int b = 0; b < nb; ++b) reach = std::max(reach, block_start[b + 1] - reach_start[b]);
+  for (int b = 0; b < nb; ++b) reach = std::max(reach, tile_start[b + 1] - reach_start[b]);
   for (ring = 8; ring < reach; ring *= 2) {}
   // Each place's entries, ascending.
   entry_start.assign(np + 1, 0);

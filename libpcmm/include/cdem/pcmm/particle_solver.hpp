@@ -15,6 +15,7 @@
 #include "cdem/pcmm/contacts.hpp"
 #include "cdem/pcmm/cover.hpp"
 #include "cdem/pcmm/elements.hpp"
+#include "cdem/pcmm/force_groups.hpp"
 #include "cdem/pcmm/group_gather.hpp"
 #include "cdem/pcmm/particle_overlap.hpp"
 #include "cdem/pcmm/particles.hpp"
@@ -48,11 +49,11 @@ class ParticleSolver final : public Solver {
   // The reference path of the exact-skip test: every step, examine every host, recompute every N
   // and rebuild the force groups (the skip path does each only where contacts changed).
   void set_full_rebuild(bool full) { full_ = full; }
-  // The gather's order is made again when a block's reach has grown past `growth` (>= 1) times
+  // The gather's order is made again when a tile's reach has grown past `growth` (>= 1) times
   // what it was with the last order (group_gather.hpp); 4 by default. How often it was made again.
   void set_gather_regrowth(double growth) { regrowth_ = std::max(1.0, growth); }
-  // Particles per gather block (before finalize; 512 by default).
-  void set_gather_block(int particles) { gather_.block = std::max(1, particles); }
+  // Particles per gather tile (before finalize; 512 by default).
+  void set_gather_tile(int particles) { gather_.tile = std::max(1, particles); }
   long gather_reorders() const { return reorders_; }
   // The ring the gather needs now, and what it needed when its order was last made.
   int gather_ring() const { return gather_.ring; }
@@ -104,14 +105,14 @@ class ParticleSolver final : public Solver {
   const std::vector<Dashpot>& dashpots() const { return dashpots_; }
   const Charge* charge() const { return charge_.get(); }
   // The force groups' triangles (canonical corners), in group order.
-  const std::vector<std::array<int, 3>>& group_triangles() const { return group_tri_; }
+  const std::vector<std::array<int, 3>>& group_triangles() const { return groups_.tri; }
   // Each group's opener: the element (in the order of elements().keys()) that opened it.
-  const std::vector<int>& group_openers() const { return group_key_; }
+  const std::vector<int>& group_openers() const { return groups_.opener; }
   // How the groups' results reach the particles (group_gather.hpp).
   const GroupGather& gather() const { return gather_; }
   // Triangles whose copies were grouped, summed over every rebuild of the groups so far (the full
   // path groups all of them at every step, the skip path only the changed ones).
-  long triangles_grouped() const { return triangles_grouped_; }
+  long triangles_grouped() const { return groups_.triangles_grouped(); }
 
   // --- state ---
   ParticleSet p;
@@ -119,19 +120,16 @@ class ParticleSolver final : public Solver {
   PointDofs dofs;
 
  private:
-  void rebuild_groups(const std::vector<ElementSystem::Key>& old_keys);
-  void resize_groups(int groups);  // every group array
+  void update_even_cover();
+  void rebuild_groups();  // the force groups, the gather's layout and the particles' counts
   void order_for_gather();
-  void order_groups_by_owner();
   template <MaterialModel M>
-  double update_groups(double dt);
-  template <MaterialModel M>
-  double compute_groups(int g0, int g1, GroupResults& out, bool owner, double dt);
+  double update_groups(double dt);  // the element update fused with the gather
   std::string name_;
   Material mat_;
   double delta_, skin_;
   ElementRules rules_;
-  bool full_ = false, finalized_ = false, grouped_ = false;
+  bool full_ = false, finalized_ = false;
   StressMemory memory_ = StressMemory::elements;
   CoverRule cover_ = CoverRule::clique;
   std::vector<double> even_weight_;  // the even cover's weights, per element (cover_ == even)
@@ -144,19 +142,15 @@ class ParticleSolver final : public Solver {
   Travel travel_;                   // how far any particle can have moved (travel.hpp)
   ContactMargins contact_margins_;  // the skip path's only: the full path evaluates every test
   ElementSystem elems_;
-  // The force computation works on groups: the copies of one triangle (ElementSystem::leaders)
-  // that hold the same stress, computed once and counted mult times. Per group: its corners from
-  // the smallest, copies, N, its first element, and its stress (and the next step's).
-  std::vector<std::array<int, 3>> group_tri_;
-  std::vector<int> group_mult_, group_n_, group_key_;
-  std::vector<double> group_scale_;  // mult / N: the force scale of the group (P14, times its copies)
-  std::vector<Stress> group_stress_, group_stress_next_;
-  std::vector<int> elem_group_;  // the group of each element
+  // The force computation works on groups: the copies of one triangle that hold the same
+  // stress, computed once and counted mult times (force_groups.hpp).
+  ForceGroups groups_;
   GroupGather gather_;                // how the groups' results reach the particles
+  std::vector<GroupResults> rings_;   // the gather's ring, per thread
+  std::vector<double> tile_plastic_;  // plastic work per tile, added in tile order
   int ordered_ring_ = 0;              // the gather's ring when its order was made
   double regrowth_ = 4;
-  long reorders_ = 0, triangles_grouped_ = 0;
-  std::vector<double> block_plastic_; // plastic work per block, added in block order
+  long reorders_ = 0;
   std::vector<int> elem_count_;       // per particle: its rock elements (copies included)
   std::vector<Stress> particle_stress_old_;  // StressMemory::particles only
   std::unique_ptr<Charge> charge_;

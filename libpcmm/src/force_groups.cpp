@@ -1,0 +1,271 @@
+#include "cdem/pcmm/force_groups.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#include "cdem/fem/parallel.hpp"
+
+namespace cdem::pcmm {
+
+namespace {
+
+bool same_bits(const Stress& a, const Stress& b) { return std::memcmp(&a, &b, sizeof(Stress)) == 0; }
+
+}  // namespace
+
+void ForceGroups::rebuild(const ElementSystem& elems, const Stress* particle_stress, const GroupGather& gather,
+                          const double* even_weight, bool full) {
+  const int ne = elems.size(), np = static_cast<int>(gather.rank.size());
+  const auto& keys = elems.keys();
+  const auto& lead = elems.leaders();
+  // Which copies share a group is decided per triangle, from its copies alone, so the triangles
+  // are done in parallel; the numbering is then a stable counting sort by owner. The skip path
+  // decides again only the triangles that changed (below).
+  using Key = ElementSystem::Key;
+  old_group_.swap(elem_group), old_stress_.swap(stress), old_tri_.swap(tri);
+  old_mult_.swap(mult), old_n_.swap(n), old_opener_.swap(opener);
+  const int* old_group = old_group_.data();
+  const Stress* old_stress = old_stress_.data();
+  elem_group.resize(ne);
+  was_.resize(ne), other_.resize(2 * static_cast<std::size_t>(ne)), rep_.resize(ne), id_.resize(ne);
+  copies_.resize(ne);
+  int *was = was_.data(), *other = other_.data(), *rep = rep_.data(), *id = id_.data(), *mult = copies_.data();
+  const int nec = num_chunks(ne);
+  const Key* kp = keys.data();
+  const int* ld = lead.data();
+  // Each element's index in old_keys, the keys elem_group_ belongs to (the element system's
+  // previous keys, where it has the index; -1: new, or no groups yet); and each non-leader in its
+  // leader's slots: the copy hosted by the leader's second corner, then the third's. A slot is not
+  // cleared: it holds a copy only if that element is one now (copies_of checks), so stale slots
+  // are harmless.
+  if (elems.previous_index().size() != static_cast<std::size_t>(ne))
+    throw std::logic_error("rebuild_groups: the element system's previous index does not match its keys");
+  const int* prev = elems.previous_index().data();
+  const long no = built_ ? static_cast<long>(elems.previous_keys().size()) : 0;
+#pragma omp parallel for schedule(static)
+  for (int e = 0; e < ne; ++e) {
+    was[e] = prev[e] < no ? prev[e] : -1;
+    const int L = ld[e];
+    if (L != e) other[2 * L + (kp[e][0] == kp[L][1] ? 0 : 1)] = e;
+  }
+  // The copies of leader L in increasing index: the order in which a triangle's groups are opened
+  // and searched.
+  auto copies_of = [=](int L, int m[3]) {
+    int k = 0;
+    m[k++] = L;
+    int a = other[2 * L], b = other[2 * L + 1];
+    auto is_copy = [&](int v, int s) { return v > L && v < ne && ld[v] == L && kp[v][0] == kp[L][1 + s]; };
+    if (!is_copy(a, 0)) a = -1;
+    if (!is_copy(b, 1)) b = -1;
+    if (a >= 0 && b >= 0) m[k++] = std::min(a, b), m[k++] = std::max(a, b);
+    else if (a >= 0 || b >= 0) m[k++] = std::max(a, b);
+    return k;
+  };
+  // A group's stress when element e opens it: its old group's, or the mean of P11.
+  const Stress* ps = particle_stress;
+  auto opening_stress = [=](int e) {
+    if (was[e] >= 0) return old_stress[old_group[was[e]]];
+    const std::array<int, 3> t = canonical_triangle(kp[e]);
+    return particle_mean(ps, t.data());
+  };
+  // Per triangle, each copy's group as the element that opens it (rep, <= the copy): a survivor
+  // takes that of the first survivor of its old group; a new copy (all of them have the same P11
+  // mean) the first group opened so far with those bits, or its own. Each opener counts its copies.
+  // The copies go to m (in increasing index), their count is returned.
+  auto open_groups = [=](int L, int m[3]) {
+    const int k = copies_of(L, m);
+    Stress st{};
+    bool have_st = false;
+    for (int q = 0; q < k; ++q) {
+      const int e = m[q];
+      int r = e;
+      if (was[e] >= 0) {
+        for (int s = 0; s < q && r == e; ++s)
+          if (was[m[s]] >= 0 && old_group[was[m[s]]] == old_group[was[e]]) r = rep[m[s]];
+      } else {
+        if (!have_st) st = opening_stress(e), have_st = true;
+        for (int s = 0; s < q && r == e; ++s)
+          if (rep[m[s]] == m[s] && same_bits(opening_stress(m[s]), st)) r = m[s];
+      }
+      rep[e] = r;
+      if (r == e) mult[e] = 0;
+      ++mult[r];
+    }
+    return k;
+  };
+  // A group's force scale: its copies times each copy's weight, 1/N (P14) or the even cover's
+  // (that of e, its opener).
+  const int* nn = elems.n().data();
+  const bool even = even_weight != nullptr;
+  const double* ew = even_weight;
+  auto scale_of = [=](int copies, int n, int e) { return even ? copies * ew[e] : static_cast<double>(copies) / n; };
+  if (built_ && !full && !even) {
+    // The skip path: the groups of a triangle whose copies are all the ones it had (none new,
+    // none deleted) and whose N did not change are the ones it had, with the same opener (its
+    // first copy), count and stress. Only the other triangles (changed) are decided again, and
+    // their groups merged into the kept ones in the numbering of a rebuild (by owner, then
+    // opener): the kept groups are in it already, as their openers keep their order, so it is one
+    // merge. The same groups and numbering as rebuilding them all, at the cost of the changes
+    // (the rebuild of every group was a fifth of a flowing run); the exact-skip tests compare it
+    // with the full path, which rebuilds every step.
+    const int ngo = static_cast<int>(old_tri_.size()), neo = static_cast<int>(old_group_.size());
+    const int *old_mult = old_mult_.data(), *old_n = old_n_.data(), *old_key = old_opener_.data();
+    auto &survivors = survivors_, &new_of_old = new_of_old_, &new_number = new_number_;
+    auto &changed_leaders = changed_leaders_;
+    auto& changed = changed_;
+    auto& fresh = fresh_;
+    survivors.assign(ngo, 0), new_of_old.assign(neo, -1), changed.assign(ne, 0);
+    for (int e = 0; e < ne; ++e)
+      if (was[e] >= 0) ++survivors[old_group[was[e]]], new_of_old[was[e]] = e;
+    // A triangle changed if it has a new copy, lost one (some old group of it has fewer
+    // survivors than copies), or its N changed.
+    for (int e = 0; e < ne; ++e) {
+      const int g = was[e] >= 0 ? old_group[was[e]] : -1;
+      if (g < 0 || survivors[g] != old_mult[g] || old_n[g] != nn[e]) changed[ld[e]] = 1;
+    }
+    changed_leaders.clear();
+    for (int L = 0; L < ne; ++L)
+      if (changed[L] && ld[L] == L) changed_leaders.push_back(L);
+    fresh.clear();
+    triangles_grouped_ += static_cast<long>(changed_leaders.size());
+    for (const int L : changed_leaders) {
+      int m[3];
+      for (int q = 0, k = open_groups(L, m); q < k; ++q)
+        if (rep[m[q]] == m[q]) fresh.push_back({gather.owner(kp[m[q]]), m[q]});
+    }
+    std::sort(fresh.begin(), fresh.end());
+    // The kept groups (all of their copies survive, their triangle did not change) in their old
+    // order, merged with the new ones.
+    auto kept = [&](int g) {
+      return survivors[g] == old_mult[g] && !changed[ld[new_of_old[old_key[g]]]];
+    };
+    int ng = static_cast<int>(fresh.size());
+    for (int g = 0; g < ngo; ++g) ng += kept(g);
+    resize(ng);
+    new_number.assign(ngo, -1);
+    const auto* old_tri = old_tri_.data();
+    std::size_t f = 0;
+    int g = 0, gn = 0;
+    auto next_kept = [&] {
+      while (g < ngo && !kept(g)) ++g;
+    };
+    for (next_kept(); g < ngo || f < fresh.size(); ++gn) {
+      const bool take_old =
+          f == fresh.size() ||
+          (g < ngo && std::pair<int, int>{gather.owner(old_tri[g]), new_of_old[old_key[g]]} < fresh[f]);
+      if (take_old) {
+        const int e = new_of_old[old_key[g]];
+        tri[gn] = old_tri[g], this->mult[gn] = old_mult[g], n[gn] = old_n[g];
+        opener[gn] = e, stress[gn] = old_stress[g], scale[gn] = scale_of(old_mult[g], old_n[g], e);
+        new_number[g] = gn;
+        ++g, next_kept();
+      } else {
+        const int e = fresh[f++].second;
+        tri[gn] = canonical_triangle(kp[e]), this->mult[gn] = mult[e], n[gn] = nn[ld[e]];
+        opener[gn] = e, stress[gn] = opening_stress(e);
+        scale[gn] = scale_of(mult[e], n[gn], e);
+        id[e] = gn;
+      }
+    }
+    int* eg = elem_group.data();
+    const char* ch = changed.data();
+    const int* nb = new_number.data();
+#pragma omp parallel for schedule(static)
+    for (int e = 0; e < ne; ++e) eg[e] = ch[ld[e]] ? id[rep[e]] : nb[old_group[was[e]]];
+  } else {
+    long grouped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : grouped)
+    for (int c = 0; c < nec; ++c) {
+      const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+      for (int L = b0; L < b1; ++L)
+        if (int m[3]; ld[L] == L) open_groups(L, m), ++grouped;
+    }
+    triangles_grouped_ += grouped;
+    // Each opener's group number: by its owner in the gather's order, ties in element order (a
+    // stable counting sort), the numbering GroupGather takes, made here so that no group array is
+    // written twice.
+    at_.assign(np + 1, 0);
+    int* at = at_.data();
+    for (int e = 0; e < ne; ++e)
+      if (rep[e] == e) ++at[(id[e] = gather.owner(kp[e])) + 1];
+    for (int i = 0; i < np; ++i) at[i + 1] += at[i];
+    const int ng = at[np];
+    for (int e = 0; e < ne; ++e)
+      if (rep[e] == e) id[e] = at[id[e]]++;
+    resize(ng);
+    std::array<int, 3>* gtri = tri.data();
+    int *gmult = this->mult.data(), *gn = n.data(), *gkey = opener.data(), *eg = elem_group.data();
+    Stress* gstress = stress.data();
+    double* gscale = scale.data();
+    // Element by element: its group, and where it opens one the group's data.
+#pragma omp parallel for schedule(static)
+    for (int c = 0; c < nec; ++c) {
+      const int b0 = c * kChunk, b1 = std::min(ne, b0 + kChunk);
+      for (int e = b0; e < b1; ++e) {
+        const int g = id[rep[e]];
+        eg[e] = g;
+        if (rep[e] != e) continue;
+        gtri[g] = canonical_triangle(kp[e]);
+        gmult[g] = mult[e];
+        gn[g] = nn[ld[e]];
+        gkey[g] = e;
+        gstress[g] = opening_stress(e);
+        gscale[g] = scale_of(mult[e], gn[g], e);
+      }
+    }
+  }
+  built_ = true;
+}
+
+void ForceGroups::resize(int ng) {
+  tri.resize(ng), mult.resize(ng), n.resize(ng), opener.resize(ng);
+  stress.resize(ng), stress_next.resize(ng), scale.resize(ng);
+}
+
+void ForceGroups::order_by_owner(const GroupGather& gather, int particles) {
+  // After the gather's order is made again: the groups renumbered as rebuild_groups numbers them,
+  // by their owner in the new order, then by the element that opens each (not by their old
+  // numbers: those follow the old owners, and a step that changes nothing would then keep
+  // another numbering on the skip path than the full path's rebuild). Only the numbering
+  // changes, the same way on every path, so the groups are still the same on every path.
+  // A counting sort by owner over the groups in the order of their openers, then every group
+  // array gathered in the new order, into scratch kept across calls and swapped in.
+  const int ng = size(), np = particles, ne = static_cast<int>(elem_group.size());
+  auto &at = at_, &old_of = old_of_, &new_of = new_of_, &own = own_, &by_opener = by_opener_;
+  at.assign(np + 1, 0), old_of.resize(ng), new_of.resize(ng), own.resize(ng), by_opener.assign(ne, -1);
+  for (int g = 0; g < ng; ++g) own[g] = gather.owner(tri[g]), ++at[own[g] + 1], by_opener[opener[g]] = g;
+  for (int i = 0; i < np; ++i) at[i + 1] += at[i];
+  for (int e = 0; e < ne; ++e)
+    if (const int g = by_opener[e]; g >= 0) new_of[g] = at[own[g]]++, old_of[new_of[g]] = g;
+  // One parallel region for all the arrays (no barrier between them): where a woken thread is
+  // slow to come (OMP_WAIT_POLICY=PASSIVE on this machine), each region costs.
+  // The old arrays go to the scratch of rebuild (unused between rebuilds) and come back in order.
+  old_tri_.swap(tri), old_mult_.swap(mult), old_n_.swap(n), old_opener_.swap(opener);
+  old_stress_.swap(stress), scale_scratch_.swap(scale);
+  resize(ng);
+  const int* from = old_of.data();
+  const int* to = new_of.data();
+  int* eg = elem_group.data();
+  const auto* tri_in = old_tri_.data();
+  const Stress* stress_in = old_stress_.data();
+  const int *mult_in = old_mult_.data(), *n_in = old_n_.data(), *key_in = old_opener_.data();
+  const double* scale_in = scale_scratch_.data();
+  auto* tri_out = tri.data();
+  Stress* stress_out = stress.data();
+  int *mult_out = mult.data(), *n_out = n.data(), *key_out = opener.data();
+  double* scale_out = scale.data();
+#pragma omp parallel
+  {
+    auto gather = [&](const auto* in, auto* out) {
+#pragma omp for schedule(static) nowait
+      for (int g = 0; g < ng; ++g) out[g] = in[from[g]];
+    };
+    gather(tri_in, tri_out), gather(mult_in, mult_out), gather(n_in, n_out), gather(key_in, key_out);
+    gather(stress_in, stress_out), gather(scale_in, scale_out);
+#pragma omp for schedule(static) nowait
+    for (int e = 0; e < ne; ++e) eg[e] = to[eg[e]];
+  }
+}
+
+}  // namespace cdem::pcmm
