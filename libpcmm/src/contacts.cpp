@@ -466,29 +466,37 @@ double host_slack(int i, const int* cand, int m, const double* x, const double* 
 
 void update_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
                           double delta, ContactLists& touching_lists, ContactLists& contacts, ContactChanges& changes,
-                          ContactMargins* margins, double travel) {
+                          ContactMargins* margins, const Travel* travel) {
   const int n = rows_of(cand, x, r, "update_contact_lists");
-  // The margins hold only for the lists they were taken with, on the same candidates.
+  if (margins && !travel) throw std::logic_error("update_contact_lists: margins need the tiles' travel");
+  // The margins hold only for the lists they were taken with, on the same candidates and clocks.
   const bool have_lists = touching_lists.start.size() == static_cast<std::size_t>(n) + 1 &&
                           contacts.start.size() == static_cast<std::size_t>(n) + 1;
-  if (margins && (margins->candidate_build != cand.builds() || !have_lists || margins->at.size() != static_cast<std::size_t>(n))) {
+  const int nt = travel ? travel->num_tiles() : 0;
+  if (margins && (margins->candidate_build != cand.builds() || margins->layout != travel->layout() || !have_lists ||
+                  margins->at.size() != static_cast<std::size_t>(n))) {
     margins->at.assign(n, 0.0);
     margins->slack.assign(n, -1.0);
     margins->wait.assign(n, 0);
+    margins->tile_at_min.assign(nt, 0.0);
+    margins->tile_slack_min.assign(nt, -1.0);
     margins->candidate_build = cand.builds();
-    margins->at_min = 0, margins->slack_min = -1;
-    margins->last_travel = travel;
+    margins->layout = travel->layout();
   }
-  const double step_travel = margins ? travel - margins->last_travel : 0;
-  if (margins) margins->last_travel = travel;
-  // Every host is within its margin when the least margin holds from the earliest evaluation:
-  // travel - at_i <= travel - at_min < slack_min <= slack_i (rounding is monotone). Then no row is
-  // evaluated and none changes.
-  if (margins && within_slack(travel, margins->at_min, margins->slack_min)) {
-    changes.touching.assign(n, 0), changes.contacts.assign(n, 0);
-    changes.any_touching = changes.any_contacts = false;
-    changes.hosts_evaluated = 0;
-    return;
+  // A tile is skipped whole when the least margin of its hosts holds from their earliest
+  // evaluation: clock - at_i <= clock - at_min < slack_min <= slack_i (rounding is monotone).
+  // When every tile is, no row is evaluated and none changes.
+  const double* clock = travel ? travel->clocks() : nullptr;
+  auto tile_within = [&](int t) { return within_slack(clock[t], margins->tile_at_min[t], margins->tile_slack_min[t]); };
+  if (margins) {
+    bool all = true;
+    for (int t = 0; t < nt && all; ++t) all = tile_within(t);
+    if (all) {
+      changes.touching.assign(n, 0), changes.contacts.assign(n, 0);
+      changes.any_touching = changes.any_contacts = false;
+      changes.hosts_evaluated = 0;
+      return;
+    }
   }
   double* m_at = margins ? margins->at.data() : nullptr;
   double* m_slack = margins ? margins->slack.data() : nullptr;
@@ -517,48 +525,80 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   char *tch = changes.touching.data(), *cch = changes.contacts.data();
   bool any_t = false, any_c = false;
   long evaluated = 0;
-  double at_min = INFINITY, slack_min = INFINITY;
-#pragma omp parallel reduction(|| : any_t, any_c) reduction(+ : evaluated) reduction(min : at_min, slack_min)
-  {
-    // Each worker's neighbour buffer, grown to the longest row it has seen and then reused.
-    static thread_local std::vector<Nbr> buf;
-#pragma omp for schedule(static)
-    for (int i = 0; i < n; ++i) {
-      if (m_slack && within_slack(travel, m_at[i], m_slack[i])) {
-        skipped[i] = 1, tch[i] = cch[i] = 0;
-        tcount[i] = touching_lists.start[i + 1] - touching_lists.start[i];
-        ccount[i] = contacts.start[i + 1] - contacts.start[i];
-        at_min = std::min(at_min, m_at[i]), slack_min = std::min(slack_min, m_slack[i]);
-        continue;
+  // A host within its margin keeps its rows (counted); any other is evaluated, and its margin
+  // renewed on its tile's clock `now` (the tile advanced by `step` in the last motion).
+  auto keep = [&](int i) {
+    skipped[i] = 1, tch[i] = cch[i] = 0;
+    tcount[i] = touching_lists.start[i + 1] - touching_lists.start[i];
+    ccount[i] = contacts.start[i + 1] - contacts.start[i];
+  };
+  auto evaluate = [&](int i, std::vector<Nbr>& buf, double now, double step) {
+    const int m = cs[i + 1] - cs[i];
+    if (buf.size() < static_cast<std::size_t>(m)) buf.resize(m);
+    int* trow = tslots + cs[i];
+    int* crow = cslots + static_cast<std::size_t>(i) * kMaxKept;
+    const int k = touching_of(i, ci + cs[i], m, xp, rp, delta, buf.data(), trow);
+    tcount[i] = k;
+    ccount[i] = contacts_of(buf.data(), k, crow);
+    if (m_slack) {
+      if (m_wait[i] > 0) {
+        --m_wait[i], m_slack[i] = -1.0;
+      } else {
+        m_slack[i] = host_slack(i, ci + cs[i], m, xp, rp, delta, buf.data(), k, crow, ccount[i]);
+        if (m_slack[i] < 2 * step) m_wait[i] = kMarginWait;
       }
-      ++evaluated;
-      const int m = cs[i + 1] - cs[i];
-      if (buf.size() < static_cast<std::size_t>(m)) buf.resize(m);
-      int* trow = tslots + cs[i];
-      int* crow = cslots + static_cast<std::size_t>(i) * kMaxKept;
-      const int k = touching_of(i, ci + cs[i], m, xp, rp, delta, buf.data(), trow);
-      tcount[i] = k;
-      ccount[i] = contacts_of(buf.data(), k, crow);
-      if (m_slack) {
-        if (m_wait[i] > 0) {
-          --m_wait[i], m_slack[i] = -1.0;
-        } else {
-          m_slack[i] = host_slack(i, ci + cs[i], m, xp, rp, delta, buf.data(), k, crow, ccount[i]);
-          if (m_slack[i] < 2 * step_travel) m_wait[i] = kMarginWait;
+      m_at[i] = now;
+    }
+    tch[i] = !same_row(touching_lists, n, i, trow, k);
+    cch[i] = !same_row(contacts, n, i, crow, ccount[i]);
+    return tch[i] || cch[i];
+  };
+  if (margins) {
+    const int* order = travel->order().data();
+    double* t_at = margins->tile_at_min.data();
+    double* t_slack = margins->tile_slack_min.data();
+#pragma omp parallel reduction(|| : any_t, any_c) reduction(+ : evaluated)
+    {
+      // Each worker's neighbour buffer, grown to the longest row it has seen and then reused.
+      static thread_local std::vector<Nbr> buf;
+#pragma omp for schedule(dynamic, 1)
+      for (int t = 0; t < nt; ++t) {
+        const int k0 = travel->tile_start(t), k1 = travel->tile_start(t + 1);
+        if (tile_within(t)) {
+          for (int k = k0; k < k1; ++k) keep(order[k]);
+          continue;
         }
-        m_at[i] = travel;
-        at_min = std::min(at_min, m_at[i]), slack_min = std::min(slack_min, m_slack[i]);
+        const double now = clock[t], step = travel->step(t);
+        double at_min = INFINITY, slack_min = INFINITY;
+        for (int k = k0; k < k1; ++k) {
+          const int i = order[k];
+          if (within_slack(now, m_at[i], m_slack[i])) {
+            keep(i);
+          } else {
+            ++evaluated;
+            evaluate(i, buf, now, step);
+            any_t = any_t || tch[i], any_c = any_c || cch[i];
+          }
+          at_min = std::min(at_min, m_at[i]), slack_min = std::min(slack_min, m_slack[i]);
+        }
+        t_at[t] = at_min, t_slack[t] = slack_min;
       }
-      tch[i] = !same_row(touching_lists, n, i, trow, k);
-      cch[i] = !same_row(contacts, n, i, crow, ccount[i]);
-      any_t = any_t || tch[i];
-      any_c = any_c || cch[i];
+    }
+  } else {
+#pragma omp parallel reduction(|| : any_t, any_c) reduction(+ : evaluated)
+    {
+      static thread_local std::vector<Nbr> buf;
+#pragma omp for schedule(static)
+      for (int i = 0; i < n; ++i) {
+        ++evaluated;
+        evaluate(i, buf, 0, 0);
+        any_t = any_t || tch[i], any_c = any_c || cch[i];
+      }
     }
   }
   changes.any_touching = any_t;
   changes.any_contacts = any_c;
   changes.hosts_evaluated = evaluated;
-  if (margins) margins->at_min = at_min, margins->slack_min = slack_min;
   // A host that was not evaluated keeps its rows: into its slots, if the lists are rewritten.
   if (margins && (any_t || any_c)) {
 #pragma omp parallel for schedule(static)

@@ -361,16 +361,25 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   std::vector<char>& ok = ok_;
   ok.resize(ne);
   const bool margins = travel && !full;
-  if (margin_at_.size() != static_cast<std::size_t>(ne)) margin_at_.assign(ne, 0.0), margin_slack_.assign(ne, -1.0);
-  const double now = travel ? travel->total() : 0;
+  // A margin is kept on the clock of its host's tile (travel.hpp), within one layout of the tiles.
+  if (margin_at_.size() != static_cast<std::size_t>(ne) || (travel && travel->layout() != margin_layout_)) {
+    margin_at_.assign(ne, 0.0), margin_slack_.assign(ne, -1.0);
+    margins_whole_ = false;
+    if (travel) margin_layout_ = travel->layout();
+  }
+  const double* clock = travel ? travel->clocks() : nullptr;
+  const int* tile = travel ? travel->tiles() : nullptr;
+  double latest = 0;  // the latest clock of any tile
+  if (travel)
+    for (int t = 0; t < travel->num_tiles(); ++t) latest = std::max(latest, clock[t]);
   double* m_at = margin_at_.data();
   double* m_slack = margin_slack_.data();
   bool all_ok = true;
   long evaluated = 0;
-  // Every check is within its margin when the least margin holds from the earliest evaluation:
-  // now - at_e <= now - at_min < slack_min <= slack_e (rounding is monotone). Then the loop would
-  // skip them all, and every leader's answer is the one it holds.
-  const bool all_within = margins && margins_whole_ && within_slack(now, margin_at_min_, margin_slack_min_);
+  // Every check is within its margin when the least margin holds from the earliest evaluation on
+  // the latest clock: now_e - at_e <= latest - at_min < slack_min <= slack_e (rounding is
+  // monotone). Then the loop would skip them all, and every leader's answer is the one it holds.
+  const bool all_within = margins && margins_whole_ && within_slack(latest, margin_at_min_, margin_slack_min_);
   if (!all_within) {
     double at_min = INFINITY, slack_min = INFINITY;
     const int nlc = cdem::num_chunks(nl);
@@ -384,7 +393,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
       int need[cdem::kChunk], nn = 0;
       for (int q = q0; q < q1; ++q) {
         const int e = leaders[q];
-        if (margins && within_slack(now, m_at[e], m_slack[e])) ok[e] = 1;
+        if (margins && within_slack(clock[tile[keys[e][0]]], m_at[e], m_slack[e])) ok[e] = 1;
         else need[nn++] = e;
       }
       evaluated += nn;
@@ -392,7 +401,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
         const int e = need[i];
         ok[e] = h;
         all_ok = all_ok && h;
-        if (margins) m_slack[e] = h ? element_slack(x, r, keys[e], rules, w) : -1.0, m_at[e] = now;
+        if (margins) m_slack[e] = h ? element_slack(x, r, keys[e], rules, w) : -1.0, m_at[e] = clock[tile[keys[e][0]]];
       });
       if (margins)
         for (int q = q0; q < q1; ++q)

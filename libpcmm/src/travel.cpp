@@ -2,31 +2,114 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstddef>
+#include <stdexcept>
+
+#include "cdem/pcmm/contacts.hpp"
 
 namespace cdem::pcmm {
 
+void Travel::set_tiles(const std::vector<double>& x, const std::vector<double>& radius) {
+  const int n = static_cast<int>(radius.size());
+  if (x.size() != 2 * radius.size()) throw std::logic_error("Travel::set_tiles: 2 coordinates per radius expected");
+  double xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY, rsum = 0;
+  for (int i = 0; i < n; ++i) {
+    xmin = std::min(xmin, x[2 * i]), xmax = std::max(xmax, x[2 * i]);
+    ymin = std::min(ymin, x[2 * i + 1]), ymax = std::max(ymax, x[2 * i + 1]);
+    rsum += radius[i];
+  }
+  // Squares of the grid over the bounding box, numbered row by row; a cloud spread far apart
+  // (or not finite) gets at most about one tile per particle.
+  double side = n > 0 ? kTileDiameters * 2 * rsum / n : 1;
+  int nx = 1, ny = 1;
+  if (n > 0 && std::isfinite(xmax - xmin) && std::isfinite(ymax - ymin) && side > 0) {
+    while ((xmax - xmin) / side * ((ymax - ymin) / side) > n) side *= 2;
+    nx = 1 + static_cast<int>((xmax - xmin) / side), ny = 1 + static_cast<int>((ymax - ymin) / side);
+  }
+  tile_of_.assign(n, 0);
+  std::vector<int> count(static_cast<std::size_t>(nx) * ny + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    const double cx = (x[2 * i] - xmin) / side, cy = (x[2 * i + 1] - ymin) / side;
+    const int ix = std::clamp(std::isfinite(cx) ? static_cast<int>(cx) : 0, 0, nx - 1);
+    const int iy = std::clamp(std::isfinite(cy) ? static_cast<int>(cy) : 0, 0, ny - 1);
+    tile_of_[i] = iy * nx + ix;
+    ++count[tile_of_[i] + 1];
+  }
+  // Empty squares are no tiles: renumber the others densely, in the same order.
+  std::vector<int> dense(static_cast<std::size_t>(nx) * ny, -1);
+  int nt = 0;
+  for (int c = 0; c < nx * ny; ++c)
+    if (count[c + 1] > 0) dense[c] = nt++;
+  start_.assign(nt + 1, 0);
+  for (int i = 0; i < n; ++i) ++start_[(tile_of_[i] = dense[tile_of_[i]]) + 1];
+  for (int t = 0; t < nt; ++t) start_[t + 1] += start_[t];
+  order_.resize(n);
+  std::vector<int> fill(start_.begin(), start_.end() - 1);
+  for (int i = 0; i < n; ++i) order_[fill[tile_of_[i]]++] = i;
+  clock_.assign(nt, 0.0), step_.assign(nt, 0.0), moved_.assign(nt, 0.0);
+  // No halo until set_halos but each tile itself.
+  halo_start_.resize(nt + 1), halo_.resize(nt);
+  for (int t = 0; t <= nt; ++t) halo_start_[t] = t;
+  for (int t = 0; t < nt; ++t) halo_[t] = t;
+  halo_at_layout_ = 0;
+  ++layout_;
+}
+
+void Travel::set_halos(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& radius) {
+  const auto& start = cand.start();
+  const auto& index = cand.index();
+  if (start.size() != tile_of_.size() + 1) throw std::logic_error("Travel::set_halos: candidate lists of another set");
+  for (bool again = true; again;) {
+    const int nt = num_tiles();
+    std::vector<int> seen(nt, -1);
+    halo_.clear();
+    for (int t = 0; t < nt; ++t) {
+      const std::size_t first = halo_.size();
+      seen[t] = t, halo_.push_back(t);
+      for (int k = start_[t]; k < start_[t + 1]; ++k) {
+        const int i = order_[k];
+        for (int q = start[i]; q < start[i + 1]; ++q)
+          if (const int u = tile_of_[index[q]]; seen[u] != t) seen[u] = t, halo_.push_back(u);
+      }
+      std::sort(halo_.begin() + static_cast<std::ptrdiff_t>(first), halo_.end());
+      halo_start_[t + 1] = static_cast<int>(halo_.size());
+    }
+    // The first halos of a layout set its measure; halos grown kRetile times that cut it again.
+    again = halo_at_layout_ > 0 && static_cast<double>(halo_.size()) > kRetile * halo_at_layout_;
+    if (again) set_tiles(x, radius);
+    else if (halo_at_layout_ == 0) halo_at_layout_ = static_cast<long>(halo_.size());
+  }
+}
+
 void Travel::advance(const std::vector<double>& x) {
-  if (last_.size() == x.size()) {
-    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(x.size() / 2);
-    const double* a = x.data();
-    double* b = last_.data();
+  const int nt = num_tiles();
+  if (last_.size() != x.size()) {
+    last_ = x;
+    return;
+  }
+  const double* a = x.data();
+  double* b = last_.data();
+  // Each tile's largest displacement (squared, then rooted once); the positions are kept for the
+  // next call in the same pass. A NaN makes the clocks infinite: every later test is evaluated.
+#pragma omp parallel for schedule(static)
+  for (int t = 0; t < nt; ++t) {
     double m2 = 0;
     bool bad = false;
-    // The positions are kept for the next call in the same pass.
-#pragma omp parallel for schedule(static) reduction(max : m2) reduction(|| : bad)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
+    for (int k = start_[t]; k < start_[t + 1]; ++k) {
+      const int i = order_[k];
       const double dx = a[2 * i] - b[2 * i], dy = a[2 * i + 1] - b[2 * i + 1], d2 = dx * dx + dy * dy;
       bad = bad || !(d2 == d2);
       m2 = std::max(m2, d2);
       b[2 * i] = a[2 * i], b[2 * i + 1] = a[2 * i + 1];
     }
-    // The square root rounds to nearest; one ulp up keeps the bound a bound. A NaN makes every
-    // later test be evaluated.
-    total_ = bad ? INFINITY : total_ + std::nextafter(std::sqrt(m2), INFINITY);
-    return;
+    // The square root rounds to nearest; one ulp up keeps the bound a bound.
+    moved_[t] = bad ? INFINITY : std::nextafter(std::sqrt(m2), INFINITY);
   }
-  last_ = x;
+  for (int t = 0; t < nt; ++t) {
+    double m = 0;
+    for (int q = halo_start_[t]; q < halo_start_[t + 1]; ++q) m = std::max(m, moved_[halo_[q]]);
+    step_[t] = m;
+    clock_[t] += m;
+  }
 }
 
 }  // namespace cdem::pcmm

@@ -8,6 +8,8 @@
 
 namespace cdem::pcmm {
 
+class Travel;
+
 // Candidate pairs within max(2R) + delta + skin, as compressed rows: the candidates of particle
 // i are index[start[i] .. start[i+1]), every j != i, in increasing j (so lists are symmetric and
 // the order never depends on the bin layout or the thread count).
@@ -55,8 +57,8 @@ struct ContactChanges {
   bool any_touching = true, any_contacts = true;
   long hosts_evaluated = 0;  // hosts whose rows were computed (the others were within their margin)
 };
-// Each host's displacement margin (travel.hpp): the travel when its rows were last computed and
-// their slack. Its rows cannot change while no particle has moved by the least of
+// Each host's displacement margin (travel.hpp): its tile's clock when its rows were last computed
+// and their slack. Its rows cannot change while no particle has moved by the least of
 //  - half the gap between each candidate's distance and its touching cutoff r_i + r_j + delta;
 //  - the displacement that could change a decision of the 30-degree pruning: a gap crossing 30
 //    degrees, the smallest gap ceasing to be the smallest, the farther neighbour of a pair the
@@ -70,28 +72,30 @@ struct ContactChanges {
 // cut falls (except in exact ties, which leave no margin). A lattice has a neighbour on the cut
 // at every host.
 // A margin shorter than two steps' travel saves a step or two at most, and costs more than the
-// rows it spares (it replays the pruning on true angles, with atan2): a random packing's wave
-// spent 31% of its run there, with 63% of the hosts evaluated every step. Such a host then goes
+// rows it spares (it replays the pruning on true angles, with atan2). Such a host then goes
 // without a margin (slack -1: evaluated every step, which is always exact) for its next
 // kMarginWait evaluations, and tries again.
+// Per tile, the earliest evaluation and the least slack over its hosts: a tile within that least
+// margin on its clock is skipped whole.
 inline constexpr int kMarginWait = 8;
 struct ContactMargins {
   std::vector<double> at, slack;
   std::vector<unsigned char> wait;  // per host: evaluations left without a margin
+  std::vector<double> tile_at_min, tile_slack_min;
   long candidate_build = -1;  // the candidate list the margins were taken on
-  double at_min = 0, slack_min = -1;  // the earliest evaluation and the least slack over the hosts
-  double last_travel = 0;  // the travel at the last update: the step's travel is the difference
+  long layout = -1;           // the tiles' layout whose clocks they were taken on
 };
 // Refreshes both lists of every particle in one pass over its candidates (the rows are those of
 // build_touching_lists and build_contact_lists below), and reports which rows changed. Rows that
 // did not change are not rewritten: when none did, the lists are left exactly as they were, which
 // is what makes a step without contact changes cheap (the element system's exact skip reads the
-// flags instead of comparing rows). With `margins`, a host still within its margin at `travel` is
-// not evaluated (its rows are what evaluating them would give), and the margins of the hosts
-// evaluated are renewed; a new candidate list renews them all.
+// flags instead of comparing rows). With `margins` (and the tiles' `travel`), a host still within
+// its margin is not evaluated (its rows are what evaluating them would give), nor is a tile whose
+// hosts all are, and the margins of the hosts evaluated are renewed; a new candidate list or a new
+// layout of the tiles renews them all.
 void update_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
                           double delta, ContactLists& touching, ContactLists& contacts, ContactChanges& changes,
-                          ContactMargins* margins = nullptr, double travel = 0);
+                          ContactMargins* margins = nullptr, const Travel* travel = nullptr);
 void build_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
                          double delta, ContactLists& out);
 // The unpruned touching relation (symmetric), same layout: what the element conditions use.
