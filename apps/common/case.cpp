@@ -315,6 +315,7 @@ void CaseRun::run() {
       {"t_end", result_.t},
       {"dt", result_.dt},
       {"dt_limited_by", result_.dt_limited_by},
+      {"dt_by_solver", dt_summary(result_)},
       {"equilibrium_ratio", result_.equilibrium_ratio},
       {"nodes", blocks_.num_nodes()},
       {"particles", particles},
@@ -385,6 +386,13 @@ nlohmann::json gather_summary(const std::vector<const pcmm::ParticleSolver*>& se
     reorders += s->gather_reorders(), ring = std::max(ring, s->gather_ring()),
         ring_ordered = std::max(ring_ordered, s->gather_ring_when_ordered());
   return {{"reorders", reorders}, {"ring", ring}, {"ring_when_ordered", ring_ordered}};
+}
+
+nlohmann::json dt_summary(const RunResult& r) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, e] : r.dt_by_solver)
+    j[name] = {{"stable_dt", std::isfinite(e.dt) ? nlohmann::json(e.dt) : nlohmann::json(nullptr)}, {"limited_by", e.limited_by}};
+  return j;
 }
 
 double rel_l2(const std::vector<double>& a, const std::vector<double>& b) {

@@ -9,10 +9,12 @@
 
 namespace cdem {
 
-DtEstimate Scheduler::stable_dt() const {
+DtEstimate Scheduler::stable_dt(RunResult& r) const {
   DtEstimate best;
+  r.dt_by_solver.clear();
   for (const Solver* s : solvers_) {
     const DtEstimate e = s->stable_dt();
+    r.dt_by_solver.emplace_back(s->name(), e);
     if (!(e.dt >= best.dt)) best = e;  // a NaN estimate wins, so the guard below names it
   }
   return best;
@@ -44,7 +46,7 @@ RunResult Scheduler::run(const RunControl& c) {
   energy_scale_ = 0;
   ledger();  // records the initial energy
   phase("stable_dt");
-  DtEstimate est = stable_dt();
+  DtEstimate est = stable_dt(r);
   if (!(est.dt > 0) || !std::isfinite(est.dt))
     throw InstabilityError("before the first step: no finite stable time step (limited by " + est.limited_by + ")");
   const double dt0 = c.safety * est.dt;
@@ -100,7 +102,7 @@ RunResult Scheduler::run(const RunControl& c) {
     s.t = done.t;
     if (s.step % c.dt_every == 0) {
       phase("stable_dt");
-      est = stable_dt();
+      est = stable_dt(r);
       dt = c.safety * est.dt;
       if (!(dt >= c.dt_collapse_ratio * dt0)) {
         std::ostringstream os;

@@ -39,6 +39,9 @@ struct RunResult {
   double t = 0;
   double dt = 0;                 // the last step taken
   std::string dt_limited_by;
+  // Each solver's own stable step (before the safety factor) at the last estimate, by its name:
+  // which entity limits each, and so by how much the one in force sits below the others.
+  std::vector<std::pair<std::string, DtEstimate>> dt_by_solver;
   double equilibrium_ratio = 0;  // last measured (0 if never checked)
   bool reached_equilibrium = false;
 };
@@ -58,7 +61,7 @@ class Scheduler {
   void trace(std::vector<std::string>* out) { trace_ = out; }
 
  private:
-  DtEstimate stable_dt() const;
+  DtEstimate stable_dt(RunResult& r) const;
   std::vector<Solver*> solvers_;
   std::vector<Observer> observers_;
   std::vector<std::string>* trace_ = nullptr;
