@@ -59,10 +59,24 @@ TEST(ParticleOverlap, PairForceIsLinearAlongTheCentreLine) {
   add_overlap_forces(touching, x, r, {1e6, 0.02}, g);
   EXPECT_NEAR(g[0], -1e6 * 0.06 * 0.6, 1e-6);
   EXPECT_NEAR(g[1], -1e6 * 0.06 * 0.8, 1e-6);
-  // The bound 2 k n_i / m_i: particle 0 touches both others.
-  const OverlapOmega w = overlap_omega_max_sq(touching, {2.0, 1.0, 1.0}, 1e6);
+  // The bound 2 k n_i / m_i over the pairs acting or within the horizon (5% of R_i + R_j here) of
+  // acting. Onset 0: particle 0 acts on 1 (d = 1.9) and is 0.05 from acting on 2 (d = 2.05 < 2.1).
+  std::vector<int> counted;
+  const OverlapOmega w = overlap_omega_max_sq(touching, x, r, {2.0, 1.0, 1.0}, {1e6, 0}, counted);
   EXPECT_EQ(w.particle, 0);
   EXPECT_DOUBLE_EQ(w.omega_sq, 2 * 1e6 * 2 / 2.0);
+  EXPECT_EQ(counted, (std::vector<int>{2, 1, 1}));
+  // Onset 4%: the pairs closer than (0.96 + 0.05) 2 = 2.02 count, so 0-2 no longer does, and the
+  // lighter particle 1 sets the bound.
+  const OverlapOmega w4 = overlap_omega_max_sq(touching, x, r, {2.0, 1.0, 1.0}, {1e6, 0.04}, counted);
+  EXPECT_EQ(counted, (std::vector<int>{1, 1, 0}));
+  EXPECT_EQ(w4.particle, 1);
+  EXPECT_DOUBLE_EQ(w4.omega_sq, 2 * 1e6 * 1 / 1.0);
+  // The forces ask for a new estimate only when more springs act than were counted.
+  std::vector<double> h(6, 0.0);
+  EXPECT_FALSE(add_overlap_forces(touching, x, r, {1e6, 0}, h, &counted));  // 0-1 acts, counted
+  const std::vector<int> none(3, 0);
+  EXPECT_TRUE(add_overlap_forces(touching, x, r, {1e6, 0}, h, &none));
 }
 
 // The springs' pressure on a square lattice squeezed so that each pair overlaps by eps (R_i + R_j):

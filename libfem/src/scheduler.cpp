@@ -100,7 +100,9 @@ RunResult Scheduler::run(const RunControl& c) {
     if (r.reached_equilibrium) break;
     s.step = r.steps;
     s.t = done.t;
-    if (s.step % c.dt_every == 0) {
+    bool expired = false;
+    for (const Solver* v : solvers_) expired = v->dt_expired() || expired;
+    if (s.step % c.dt_every == 0 || expired) {
       phase("stable_dt");
       est = stable_dt(r);
       dt = c.safety * est.dt;

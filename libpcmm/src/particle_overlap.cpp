@@ -23,17 +23,22 @@ void springs_of(int i, const ContactLists& touching, const std::vector<double>& 
 
 }  // namespace
 
-void add_overlap_forces(const ContactLists& touching, const std::vector<double>& x, const std::vector<double>& r,
-                        const OverlapSprings& springs, std::vector<double>& f) {
+bool add_overlap_forces(const ContactLists& touching, const std::vector<double>& x, const std::vector<double>& r,
+                        const OverlapSprings& springs, std::vector<double>& f, const std::vector<int>* counted) {
   const int n = static_cast<int>(r.size());
-#pragma omp parallel for schedule(static)
+  const int* c = counted && counted->size() == r.size() ? counted->data() : nullptr;
+  bool more = counted && !c;
+#pragma omp parallel for schedule(static) reduction(|| : more)
   for (int i = 0; i < n; ++i) {
     double fx = 0, fy = 0;
+    int acting = 0;
     springs_of(i, touching, x, r, springs, [&](int, double d, double dx, double dy, double fn) {
-      fx += fn * dx / d, fy += fn * dy / d;
+      fx += fn * dx / d, fy += fn * dy / d, ++acting;
     });
     f[2 * i] += fx, f[2 * i + 1] += fy;
+    more = more || (c && acting > c[i]);
   }
+  return more;
 }
 
 std::vector<double> overlap_pressure(const ContactLists& touching, const std::vector<double>& x,
@@ -51,11 +56,23 @@ std::vector<double> overlap_pressure(const ContactLists& touching, const std::ve
   return p;
 }
 
-OverlapOmega overlap_omega_max_sq(const ContactLists& touching, const std::vector<double>& mass, double k) {
+OverlapOmega overlap_omega_max_sq(const ContactLists& touching, const std::vector<double>& x,
+                                  const std::vector<double>& r, const std::vector<double>& mass,
+                                  const OverlapSprings& springs, std::vector<int>& counted) {
   OverlapOmega best{0, -1};
-  for (int i = 0; i + 1 < static_cast<int>(touching.start.size()); ++i) {
-    const int ni = touching.start[i + 1] - touching.start[i];
-    const double w2 = 2 * k * ni / mass[i];
+  const int n = static_cast<int>(r.size());
+  counted.assign(n, 0);
+  // The pairs closer than (1 - onset + h)(R_i + R_j): those acting, and those within h of acting.
+  const double reach = 1 - springs.onset + overlap_horizon(springs.onset);
+  for (int i = 0; i < n; ++i) {
+    int ni = 0;
+    for (int a = touching.start[i]; a < touching.start[i + 1]; ++a) {
+      const int j = touching.nbr[a];
+      const double dx = x[2 * i] - x[2 * j], dy = x[2 * i + 1] - x[2 * j + 1], s = reach * (r[i] + r[j]);
+      ni += dx * dx + dy * dy < s * s;
+    }
+    counted[i] = ni;
+    const double w2 = 2 * springs.k * ni / mass[i];
     if (ni > 0 && w2 > best.omega_sq) best = {w2, i};
   }
   return best;

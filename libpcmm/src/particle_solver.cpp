@@ -185,13 +185,23 @@ DtEstimate ParticleSolver::stable_dt() const {
   int arg = -1;
   for (const auto& [w2, g] : best_c)
     if (g >= 0 && (w2 > w2max || !(w2 == w2))) w2max = w2, arg = g;
-  DtEstimate best;
-  if (arg >= 0) best = {2.0 / std::sqrt(w2max), element_name(groups_.opener[arg])};
+  // The overlap springs act on the same particles as the elements, and the frequencies add
+  // (lambda_max(A + B) <= lambda_max(A) + lambda_max(B) in the mass metric).
+  double w2s = 0;
+  int spring_arg = -1;
   if (overlap_.k > 0) {
-    const OverlapOmega o = overlap_omega_max_sq(touching_, p.mass, overlap_.k);
-    if (o.particle >= 0 && 2.0 / std::sqrt(o.omega_sq) < best.dt)
-      best = {2.0 / std::sqrt(o.omega_sq), "overlap springs of " + particle_name(o.particle)};
+    const OverlapOmega o = overlap_omega_max_sq(touching_, p.x, p.radius, p.mass, overlap_, overlap_counted_);
+    w2s = o.omega_sq, spring_arg = o.particle;
   }
+  dt_expired_ = false;
+  DtEstimate best;
+  if (arg < 0 && spring_arg < 0) return best;
+  const std::string springs = spring_arg >= 0 ? "overlap springs of " + particle_name(spring_arg) : "";
+  const std::string element = arg >= 0 ? element_name(groups_.opener[arg]) : "";
+  best.dt = 2.0 / std::sqrt(w2max + w2s);
+  if (spring_arg < 0) best.limited_by = element;
+  else if (arg < 0) best.limited_by = springs;
+  else best.limited_by = w2s > w2max ? springs + ", with the elements" : element + ", with the overlap springs";
   return best;
 }
 
@@ -232,7 +242,7 @@ void ParticleSolver::internal_forces(const StepInfo& s) {
 }
 
 void ParticleSolver::contact_forces(const StepInfo&) {
-  if (overlap_.k > 0) add_overlap_forces(touching_, p.x, p.radius, overlap_, f_con);
+  if (overlap_.k > 0) dt_expired_ = add_overlap_forces(touching_, p.x, p.radius, overlap_, f_con, &overlap_counted_) || dt_expired_;
 }
 
 void ParticleSolver::boundary_forces(const StepInfo&) {

@@ -3,7 +3,8 @@
 // phases in this fixed order, one virtual call per solver per phase:
 //   1. update topology   2. clear forces   3. internal forces   4. contact forces
 //   5. boundary and damping forces   6. integrate   7. observers (monitors, ledger, output)
-//   8. the next dt = safety * min over solvers of the stable step
+//   8. the next dt = safety * min over solvers of the stable step (every dt_every steps, and at
+//      once when a solver's estimate expired: Solver::dt_expired)
 // and it stops with a message naming the step and the entity when the step collapses, or when
 // the energy balance fails (the run creates energy).
 #include <functional>

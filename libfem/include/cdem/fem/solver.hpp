@@ -36,6 +36,9 @@ class Solver {
 
   // Phase 8 (and before the first step): the largest stable step of this solver.
   virtual DtEstimate stable_dt() const = 0;
+  // True when the last stable_dt no longer covers what acts now (a spring it did not count has
+  // started to act): the scheduler then estimates the step again at once, not at its next turn.
+  virtual bool dt_expired() const { return false; }
   // Phase 1: neighbour lists, element rebuild, contact detection.
   virtual void update_topology(const StepInfo&) {}
   // Phase 2.

@@ -32,9 +32,12 @@ struct OverlapSprings {
 };
 
 // Adds k ((1 - onset)(R_i + R_j) - d) n_ij to f (2 per particle) for every pair of `touching`
-// closer than (1 - onset)(R_i + R_j).
-void add_overlap_forces(const ContactLists& touching, const std::vector<double>& x, const std::vector<double>& r,
-                        const OverlapSprings& springs, std::vector<double>& f);
+// closer than (1 - onset)(R_i + R_j). With `counted` (overlap_omega_max_sq's), returns true if some
+// particle now has more springs acting than the bound counted: the stable step must be estimated
+// again.
+bool add_overlap_forces(const ContactLists& touching, const std::vector<double>& x, const std::vector<double>& r,
+                        const OverlapSprings& springs, std::vector<double>& f,
+                        const std::vector<int>* counted = nullptr);
 
 // The pressure the springs carry at each particle, the mean normal stress of the contact forces
 // on it (the Love-Weber average, 2D): p_i = sum_j |f_ij| l_ij / (2 A_i), with l_ij = d_ij R_i /
@@ -45,13 +48,24 @@ std::vector<double> overlap_pressure(const ContactLists& touching, const std::ve
                                      const std::vector<double>& r, const OverlapSprings& springs,
                                      const std::vector<double>& area);
 
-// The springs' largest frequency bound, omega^2 <= 2 k n_i / m_i (Gershgorin over the pairs that
-// touch now: any of them may overlap before the next estimate), and the particle that sets it;
-// {0, -1} without touching pairs.
+// The springs' largest frequency bound, omega^2 <= 2 k n_i / m_i (Gershgorin: row i of M^-1 K sums
+// to 2 k n_i / m_i over the n_i springs acting on particle i), and the particle that sets it;
+// {0, -1} when no pair is counted. n_i counts the pairs acting now and those within a horizon
+// h (R_i + R_j) of acting (counted[i] = n_i): a spring that starts to act on a particle beyond its
+// count makes add_overlap_forces ask for a new estimate, so the bound in force always covers the
+// springs that act. Counting every touching pair instead (as before) made the soil of case D,
+// whose springs start at an overlap of 10%, take a step 0.65 x its elements' although no spring
+// acted.
 struct OverlapOmega {
   double omega_sq;
   int particle;
 };
-OverlapOmega overlap_omega_max_sq(const ContactLists& touching, const std::vector<double>& mass, double k);
+// The horizon: half the onset (a pair must close by 5% of R_i + R_j at an onset of 10% before it
+// is counted), and at least 5% (so that water, onset 0, does not ask for an estimate at each new
+// overlap).
+inline double overlap_horizon(double onset) { return onset / 2 > 0.05 ? onset / 2 : 0.05; }
+OverlapOmega overlap_omega_max_sq(const ContactLists& touching, const std::vector<double>& x,
+                                  const std::vector<double>& r, const std::vector<double>& mass,
+                                  const OverlapSprings& springs, std::vector<int>& counted);
 
 }  // namespace cdem::pcmm

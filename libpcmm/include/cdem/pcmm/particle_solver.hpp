@@ -77,6 +77,7 @@ class ParticleSolver final : public Solver {
   // --- Solver ---
   std::string name() const override { return "particles '" + name_ + "'"; }
   DtEstimate stable_dt() const override;
+  bool dt_expired() const override { return dt_expired_; }
   void update_topology(const StepInfo& s) override;
   void clear_forces() override;
   void internal_forces(const StepInfo& s) override;
@@ -136,6 +137,10 @@ class ParticleSolver final : public Solver {
   double gravity_[2] = {0, 0};
   double alpha_ = 0;
   OverlapSprings overlap_;
+  // The springs the last stable step counted per particle, and whether more act now
+  // (particle_overlap.hpp); kept by stable_dt, which is const to its callers.
+  mutable std::vector<int> overlap_counted_;
+  mutable bool dt_expired_ = false;
   CandidateList cand_;
   ContactLists contacts_, touching_;
   ContactChanges changes_;
