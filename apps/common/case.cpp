@@ -98,9 +98,13 @@ coupling::ContactLaw contact_law(const Scene& s, const ContactSpec& c) {
       if (p.name == body) m = &s.materials.at(p.material);
     if (m) soft = soft ? &coupling::softer(*soft, *m) : m;  // walls are rigid: no material
   };
-  for (const auto& n : c.points) consider(n);
+  bool vertices = true;  // every point is a block's vertex (no particle set)
+  for (const auto& n : c.points) {
+    consider(n);
+    for (const auto& p : s.particle_sets) vertices = vertices && p.name != n;
+  }
   for (const auto& n : c.edges) consider(n);
-  coupling::ContactLaw law = coupling::default_contact_law(*soft, c.C, c.T, c.phi_deg);
+  coupling::ContactLaw law = coupling::default_contact_law(*soft, c.C, c.T, c.phi_deg, vertices);
   if (c.kn > 0) law.kn = c.kn;
   if (c.ks >= 0) law.ks = c.ks;
   law.area = c.area;

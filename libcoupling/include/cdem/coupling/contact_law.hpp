@@ -12,6 +12,15 @@
 // For a block vertex A = its tributary boundary length and l = the element size behind it, again
 // A / l = 1. Hence K_n = M_soft and K_s = G_soft, per unit thickness (N/m per m). Water (G = 0)
 // gets K_s = 0: it carries no shear.
+//
+// Between blocks (block vertices against block edges) no material stands between the two faces:
+// the spring is a penalty that only keeps them apart, and any stiffness that keeps the overlap
+// far below the element size does. As stiff as the elements, it adds their frequency to the
+// vertex's (the frequencies add, point_edge_contacts.cpp) and sets the step: in case F's stack the
+// block-block springs cut it to 0.37 x the blocks' own. So vertex-edge contact takes
+// kVertexPenalty = 0.1 of that stiffness, the default penalty scale of LS-DYNA's contacts
+// (SLSFAC = 0.1) for the same reason; a 10 cm block under a four-block stack then overlaps by
+// about 1e-6 m.
 #include <cmath>
 #include <limits>
 #include <string>
@@ -40,12 +49,16 @@ struct ContactLaw {
   }
 };
 
-// K_n = M_soft, K_s = G_soft (see above), with the given strength; "auto" area, default depth.
+inline constexpr double kVertexPenalty = 0.1;
+
+// K_n = M_soft, K_s = G_soft (see above; times kVertexPenalty when the points are block vertices),
+// with the given strength; "auto" area, default depth.
 inline ContactLaw default_contact_law(const Material& softer, double cohesion = 0, double tension = 0,
-                                      double phi_deg = 0) {
+                                      double phi_deg = 0, bool vertex_points = false) {
   ContactLaw c;
-  c.kn = softer.K + 4.0 * softer.G / 3.0;
-  c.ks = softer.G;
+  const double scale = vertex_points ? kVertexPenalty : 1.0;
+  c.kn = scale * (softer.K + 4.0 * softer.G / 3.0);
+  c.ks = scale * softer.G;
   c.cohesion = cohesion, c.tension = tension, c.phi_deg = phi_deg;
   return c;
 }
