@@ -20,6 +20,9 @@
 //   BM_FemStepSameNodes/<threads>     a whole FEM block step at about the same node count: 200 x 200
 //                                     cells, 40,401 nodes, 80,000 triangles, elastic
 //   BM_BuilderPredicate/<predicate>   the cost of the builder's exact predicates (see below)
+//   BM_RandomPacking/<case>           the random packing generator on the paper's models (0 case A,
+//                                     1 case B, 2 case C: 1966, 2246, 5043 discs in the paper); its
+//                                     cost should be linear in the count (it was a timed test)
 //   BM_PcmmPhase/<phase>/<threads>    one phase of the step with no contact change:
 //                                     0 candidate lists (a forced rebuild; in a run only when a
 //                                       particle moved half the skin)
@@ -274,6 +277,23 @@ void BM_BuilderPredicate(benchmark::State& st) {
       benchmark::Counter(static_cast<double>(keys.size()) * st.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_BuilderPredicate)->ArgNames({"predicate"})->Arg(0)->Arg(1)->Arg(2)->UseRealTime();
+
+void BM_RandomPacking(benchmark::State& st) {
+  struct Box {
+    double Lx, Ly, rmin, rmax;
+  };
+  const Box cases[3] = {{20, 20, 0.168, 0.312}, {0.1, 0.2, 1.09e-3, 2.02e-3}, {20, 0.6, 1.39e-2, 4.23e-2}};
+  const Box& b = cases[st.range(0)];
+  std::size_t n = 0;
+  for (auto _ : st) {
+    const auto d = random_packing(0, 0, b.Lx, b.Ly, b.rmin, b.rmax, 1);
+    n = d.size();
+    benchmark::DoNotOptimize(d.data());
+  }
+  st.counters["discs"] = static_cast<double>(n);
+  st.counters["discs_per_s"] = benchmark::Counter(static_cast<double>(n) * st.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RandomPacking)->ArgNames({"case"})->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -290,23 +289,18 @@ struct PaperCase {
 // three packings are not equally dense (at one packing density and radius law, they imply counts
 // about 5 % apart), and the seed spread is about 1.5 %. A packing 10 % sparser than ours (e.g.
 // one without the three-contact fitting, or an O(n) rejection sampler at 0.55) fails it.
+// The generator's speed is not a test's business (no timed tests): it is BM_RandomPacking in
+// bench/bench_pcmm.cpp.
 void run_paper_case(const PaperCase& pc) {
-  const auto t0 = std::chrono::steady_clock::now();
   const auto d = pk::random_packing(0, 0, pc.Lx, pc.Ly, pc.rmin, pc.rmax, 1);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double fill = check_packing(d, 0, 0, pc.Lx, pc.Ly, pc.rmin, pc.rmax, 1e-3);
   const double rel = static_cast<double>(d.size()) / pc.paper - 1;
-  std::printf("case %s: %zu particles (paper %d, %+.1f %%), covered fraction %.3f, %.3f s\n", pc.name, d.size(),
-              pc.paper, 100 * rel, fill, seconds);
+  std::printf("case %s: %zu particles (paper %d, %+.1f %%), covered fraction %.3f\n", pc.name, d.size(), pc.paper,
+              100 * rel, fill);
   ::testing::Test::RecordProperty(std::string("count_") + pc.name, static_cast<int>(d.size()));
   ::testing::Test::RecordProperty(std::string("paper_") + pc.name, pc.paper);
-  ::testing::Test::RecordProperty(std::string("seconds_") + pc.name, std::to_string(seconds));
   EXPECT_LE(std::abs(rel), 0.10) << d.size() << " particles against the paper's " << pc.paper;
   EXPECT_GE(fill, 0.80);  // dense: random close packing of discs is about 0.82-0.84
-  // Linear cost: a few hundredths of a second at -O2; the bound leaves room for debug builds and
-  // a loaded machine, and still catches a quadratic search (minutes at 5000 discs is not needed
-  // to fail: seconds do).
-  EXPECT_LT(seconds, 2.0);
 }
 
 TEST(RandomPacking, CaseA) { run_paper_case({"A", 20, 20, 0.168, 0.312, 1966}); }
