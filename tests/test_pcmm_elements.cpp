@@ -2,8 +2,11 @@
 // and the superposition count N.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <vector>
 
 #include "cdem/pcmm/contacts.hpp"
 #include "cdem/pcmm/elements.hpp"
@@ -73,23 +76,43 @@ TEST(PcmmElements, FiveParticleClusterGivesFifteenElements) {
   for (int e = 0; e < 15; ++e) EXPECT_EQ(c.elems.n()[e], 5);
 }
 
-// The element system finds N host by host from masks over the host's touching row; the
-// reference is clique_size on each element's triangle (the clusters above test clique_size).
-// A random packing with a wide delta gives N from 3 to beyond 5, so both the masks' answers
-// (N = 3, 4) and clique_size's (N >= 5) are compared.
-TEST(PcmmElements, EveryNIsTheCliqueSizeOfItsTriangle) {
+// The element system finds N host by host from masks over the host's touching row, and calls
+// clique_size for N >= 5, so clique_size cannot be the reference. The reference here is brute
+// force: the particles touching all of a, b and c, found over every particle with the pair test
+// `touching` (contacts.hpp), and every subset of them tried for the largest that touch pairwise;
+// N = 3 + its size. A random packing with a wide delta gives N from 3 to beyond 5, so both the
+// masks' answers (N = 3, 4) and clique_size's (N >= 5) are compared.
+TEST(PcmmElements, EveryNIsTheLargestCliqueOfItsTriangleByBruteForce) {
   Cloud c;
   c.rules.delta = 0.1;
   for (const Disc& d : random_packing(0, 0, 2, 2, 0.04, 0.06, 7)) c.add(d.x, d.y, d.r);
   c.update();
   ASSERT_GT(c.elems.size(), 1000);
-  int small = 0, large = 0;
+  const int np = static_cast<int>(c.r.size());
+  auto touch = [&](int i, int j) { return touching(c.x.data(), c.r.data(), i, j, c.rules.delta); };
+  int small = 0, large = 0, largest = 0;
   for (int e = 0; e < c.elems.size(); ++e) {
     const auto& k = c.elems.keys()[e];
-    const int n = clique_size(c.touching, k[0], k[1], k[2]);
+    std::vector<int> common;
+    for (int j = 0; j < np; ++j)
+      if (j != k[0] && j != k[1] && j != k[2] && touch(j, k[0]) && touch(j, k[1]) && touch(j, k[2]))
+        common.push_back(j);
+    ASSERT_LT(common.size(), 20u) << "element " << e;  // 2^20 subsets at most
+    int best = 0;
+    for (std::uint32_t set = 1; set < (1u << common.size()); ++set) {
+      const int size = std::popcount(set);
+      if (size <= best) continue;
+      bool clique = true;
+      for (std::size_t i = 0; i < common.size() && clique; ++i)
+        for (std::size_t j = i + 1; j < common.size() && clique; ++j)
+          if ((set >> i & 1) && (set >> j & 1)) clique = touch(common[i], common[j]);
+      if (clique) best = size;
+    }
+    const int n = 3 + best;
     ASSERT_EQ(c.elems.n()[e], n) << "element " << e;
-    small += n <= 4, large += n >= 5;
+    small += n <= 4, large += n >= 5, largest = std::max(largest, n);
   }
+  RecordProperty("largest_n", largest);
   EXPECT_GT(small, 0);
   EXPECT_GT(large, 0);
 }
