@@ -62,20 +62,43 @@ struct BlockOnBlock {
   }
 };
 
-// Runs `steps` steps and returns the largest momentum change relative to the initial sum m |v|,
-// and prints the angular momentum drift (relative to sum m |x| |v|, about the origin).
+// What a run of `steps` steps did to momentum and angular momentum (about the origin).
+struct Drift {
+  double momentum = 0;     // the largest |p - p0|, relative to sum m |v| at the start
+  double L = 0;            // the largest |L - L0|, relative to sum m |x| |v| at the start
+  double L_unexplained = 0;  // the largest |L - L0 - friction's torque impulse|, relative likewise
+  double L_friction = 0;   // the friction's lever-arm torque impulse, sum over steps of dt sum |d n x F|
+  double L_bound = 0;      // its Coulomb bound, sum over steps of dt sum d tan(phi) |F_n| (relative)
+};
+
+// Angular momentum. Every force but the contacts' is an element's (symmetric stress: no net
+// torque), and a contact puts F on its point at x_p and -w_i F, -w_j F on the edge's nodes, whose
+// weighted place is the projection q = x_p - d n (or the vertex, x_p - d n too): its net torque is
+// d n x F, which a frictionless spring (F along n) makes 0. With friction the tangential force's
+// lever arm d is lost: the particles carry no rotation, and a block vertex has no contact
+// radius. Central differences change sum m x(n) x v(n+1/2), which is what the observer sees as
+// sum m x(n+1) x v(n+1/2), by exactly dt sum x(n) x F(n); so L - L0 must equal the sum over steps
+// of dt sum over contacts of d n x F (computed at x(n), where the contacts found d) to round-off,
+// and that sum is bounded by the Coulomb law, |F_t| <= tan(phi) F_n (C = T = 0 here).
 template <class Setup>
-double momentum_drift(Setup& s, const BlockSolver* b, const pcmm::ParticleSolver* p, long steps, long* contacts_seen,
-                      const char* label) {
+Drift momentum_drift(Setup& s, const BlockSolver* b, const pcmm::ParticleSolver* p, long steps, long* contacts_seen,
+                     double phi_deg, const char* label) {
   const test::Totals t0 = totals(b, p);
-  double worst = 0, L_worst = 0, Lscale = 0;
+  Drift d;
+  double Lscale = 0, L_pred = 0, L_abs = 0, L_bound = 0;
   for (std::size_t i = 0; b && i < b->mass.size(); ++i) Lscale += b->mass[i] * std::hypot(b->x[2 * i], b->x[2 * i + 1]) * std::hypot(b->v[2 * i], b->v[2 * i + 1]);
   for (int i = 0; p && i < p->size(); ++i) Lscale += p->p.mass[i] * std::hypot(p->p.x[2 * i], p->p.x[2 * i + 1]) * std::hypot(p->p.v[2 * i], p->p.v[2 * i + 1]);
+  const double tan_phi = std::tan(phi_deg * M_PI / 180);
   *contacts_seen = 0;
-  s.sch.add_observer([&](const StepInfo&, const RunResult&) {
+  s.sch.add_observer([&](const StepInfo& st, const RunResult&) {
     const test::Totals t = totals(b, p);
-    worst = std::max(worst, std::hypot(t.px - t0.px, t.py - t0.py) / t0.m_abs_v);
-    L_worst = std::max(L_worst, std::abs(t.L - t0.L) / Lscale);
+    for (const PointEdgeContact& c : s.contacts->contacts()) {
+      const double torque = c.d * (c.nx * c.fy - c.ny * c.fx), fn = c.fx * c.nx + c.fy * c.ny;
+      L_pred += st.dt * torque, L_abs += st.dt * std::abs(torque), L_bound += st.dt * std::abs(c.d) * tan_phi * std::abs(fn);
+    }
+    d.momentum = std::max(d.momentum, std::hypot(t.px - t0.px, t.py - t0.py) / t0.m_abs_v);
+    d.L = std::max(d.L, std::abs(t.L - t0.L) / Lscale);
+    d.L_unexplained = std::max(d.L_unexplained, std::abs(t.L - t0.L - L_pred) / Lscale);
     *contacts_seen += static_cast<long>(s.contacts->contacts().size());
   });
   RunControl rc;
@@ -83,9 +106,11 @@ double momentum_drift(Setup& s, const BlockSolver* b, const pcmm::ParticleSolver
   rc.max_steps = steps;
   rc.energy_guard = 0;  // the ledger's particle strain energy swings by several percent (see below)
   s.sch.run(rc);
-  std::printf("  %s: momentum drift %.3g (relative to sum m|v|), angular momentum drift %.3g (relative to sum m|x||v|)\n",
-              label, worst, L_worst);
-  return worst;
+  d.L_friction = L_abs / Lscale, d.L_bound = L_bound / Lscale;
+  std::printf("  %s: momentum drift %.3g (relative to sum m|v|), angular momentum drift %.3g, unexplained %.3g, "
+              "friction's torque impulse %.3g, its Coulomb bound %.3g (relative to sum m|x||v|)\n",
+              label, d.momentum, d.L, d.L_unexplained, d.L_friction, d.L_bound);
+  return d;
 }
 
 }  // namespace
@@ -93,22 +118,33 @@ double momentum_drift(Setup& s, const BlockSolver* b, const pcmm::ParticleSolver
 TEST(CouplingConservation, ParticleEdgeImpactConservesMomentum) {
   // Linear momentum is conserved to round-off (<= 1e-12 of sum m|v|) over 1500 steps of an
   // oblique impact, frictionless and with friction: the contact forces come in exact pairs (P23,
-  // P24), and nothing else acts.
+  // P24), and nothing else acts. Angular momentum (momentum_drift): frictionless, to round-off;
+  // with friction, L - L0 is the friction's lever-arm torque impulse to round-off, and that is
+  // within its Coulomb bound (a particle's lever arm is d, about its radius: 2% of the scale).
   for (double phi : {0.0, 30.0}) {
     ClusterOnBlock s(0.6, -1.0, phi);
     long seen = 0;
-    const double drift = momentum_drift(s, &s.blocks, s.cluster.get(), 1500, &seen, phi > 0 ? "particle-edge, phi 30" : "particle-edge, phi 0");
-    EXPECT_LE(drift, 1e-12) << "phi " << phi;
+    const Drift d = momentum_drift(s, &s.blocks, s.cluster.get(), 1500, &seen, phi, phi > 0 ? "particle-edge, phi 30" : "particle-edge, phi 0");
+    EXPECT_LE(d.momentum, 1e-12) << "phi " << phi;
+    EXPECT_LE(d.L_unexplained, 1e-12) << "phi " << phi;
+    if (phi == 0) EXPECT_LE(d.L, 1e-12);
+    else EXPECT_GT(d.L, 1e-3);  // friction did take torque: the check above saw it
+    EXPECT_LE(d.L_friction, d.L_bound * (1 + 1e-9) + 1e-15) << "phi " << phi;  // + round-off at phi 0
     EXPECT_GT(seen, 20) << "the cluster did hit the block";
   }
 }
 
 TEST(CouplingConservation, VertexEdgeImpactConservesMomentum) {
+  // As above, between blocks: a vertex has no radius, so friction's lever arm is only the
+  // spring's overlap d (measured: 8e-5 of the scale lost with friction).
   for (double phi : {0.0, 30.0}) {
     BlockOnBlock s(0.5, -1.0, phi);
     long seen = 0;
-    const double drift = momentum_drift(s, &s.blocks, nullptr, 1500, &seen, phi > 0 ? "vertex-edge, phi 30" : "vertex-edge, phi 0");
-    EXPECT_LE(drift, 1e-12) << "phi " << phi;
+    const Drift d = momentum_drift(s, &s.blocks, nullptr, 1500, &seen, phi, phi > 0 ? "vertex-edge, phi 30" : "vertex-edge, phi 0");
+    EXPECT_LE(d.momentum, 1e-12) << "phi " << phi;
+    EXPECT_LE(d.L_unexplained, 1e-12) << "phi " << phi;
+    if (phi == 0) EXPECT_LE(d.L, 1e-12);
+    EXPECT_LE(d.L_friction, d.L_bound * (1 + 1e-9) + 1e-15) << "phi " << phi;  // + round-off at phi 0
     EXPECT_GT(seen, 5) << "the blocks did touch";  // a corner impact: a few steps, then it rolls off
   }
 }
