@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "cdem/coupling/point_edge_contacts.hpp"
 #include "cdem/fem/parallel.hpp"
@@ -150,12 +151,31 @@ TEST(CouplingConservation, VertexEdgeImpactConservesMomentum) {
 }
 
 TEST(CouplingConservation, FrictionlessElasticImpactConservesEnergy) {
-  // The cluster falls at 1 m/s on the free block and bounces off. The energy that central
-  // differences conserve for springs and elements is, at step n, the strain energy of the
-  // stresses sigma(n) (blocks, and the particles' elements, test_coupling_support.hpp), what the
-  // contact springs hold, and the kinetic energy 1/2 m v(n - 1/2) . v(n + 1/2): the half-step
-  // kinetic energy alone swings by tens of percent in the fastest modes. It stays within 2% of the
-  // initial kinetic energy (issue 4), through the contact and after.
+  // The cluster falls at 1 m/s on the free block and bounces off, at the scenes' default step
+  // (0.8 x the stable one). The energy that central differences conserve for springs and
+  // elements is, at step n, the strain energy of the stresses sigma(n) (blocks, and the particles'
+  // elements, test_coupling_support.hpp), what the contact springs hold, and the kinetic energy
+  // 1/2 m v(n - 1/2) . v(n + 1/2): the half-step kinetic energy alone swings by tens of percent in
+  // the fastest modes. That quantity is conserved exactly by a linear system at a constant step;
+  // what breaks it here, step by step:
+  // - a contact's onset and release within a step (point_edge_contacts.cpp, contact_forces): a
+  //   spring's first increment counts the whole last step's approach, part of it made before
+  //   touching, so it can start holding energy nothing paid for, at most its first-step energy
+  //   F_n^2 / (2 K_n); and it lets go still loaded, losing what it held at its last step. Both
+  //   are computed below from the springs themselves, at the steps where a contact is made or lost;
+  // - the elements' and springs' geometric nonlinearity, and this measure's own lag: the particle
+  //   elements' areas are read at x(n+1) against stresses of x(n), an error of their strain
+  //   energy (up to 0.54 E0 at the impact's peak) times the strain of one step, v dt / (2r) =
+  //   1 m/s x 2.46e-5 s / 1 cm = 2.5e-3: 1.4e-3 E0 per step at most, and it does not accumulate;
+  // - a change of the step: the conserved quantity depends on dt (by (omega dt)^2 / 4 of each
+  //   mode's energy), so each recomputation of the stable step (time.dt_every, 10) moves it. The
+  //   springs enter and leave the stable step as contacts come and go: at 0.8 the error in all is
+  //   2.1% with dt_every 10, 3.6% with dt_every 1, 0.64% with the step held. That is the time
+  //   integration's, not the coupling's, so this test holds the first step (dt_every beyond the run).
+  // The bounds: at a step with no contact made or lost, |dE| <= 1.4e-3 E0 (measured 4.1e-4 E0); at a
+  // step with one, |dE| <= their energies + 1.4e-3 E0; in all, |E - E0| <= the sum of those
+  // energies over the run (measured 0.64% against 24.7%: the onsets' and releases' errors are
+  // each at most their energy and of either sign).
   ClusterOnBlock s(0.0, -1.0, 0.0);
   const double e0 = s.blocks.kinetic_energy() + s.cluster->kinetic_energy();
   auto velocities = [&] {
@@ -166,31 +186,52 @@ TEST(CouplingConservation, FrictionlessElasticImpactConservesEnergy) {
   std::vector<double> m = s.blocks.mass;
   m.insert(m.end(), s.cluster->p.mass.begin(), s.cluster->p.mass.end());
   std::vector<double> v_prev = velocities();
-  double worst = 0;
-  long touching = 0;
-  s.sch.add_observer([&](const StepInfo&, const RunResult&) {
+  double worst = 0, over = -1, events_energy = 0, e_last = e0, quiet = 0, eventful = -1, dt = 0;
+  long touching = 0, events = 0;
+  const double kn = s.contacts->law().kn;
+  std::map<std::pair<int, int>, double> live;  // (point, edge) -> F_n at the last step
+  s.sch.add_observer([&](const StepInfo& st, const RunResult&) {
+    dt = st.dt;
     const std::vector<double> v = velocities();
     double ke = 0;
     for (std::size_t i = 0; i < m.size(); ++i) ke += 0.5 * m[i] * (v_prev[2 * i] * v[2 * i] + v_prev[2 * i + 1] * v[2 * i + 1]);
     v_prev = v;
+    std::map<std::pair<int, int>, double> now;
+    double step_energy = 0;
+    int step_events = 0;
+    for (const PointEdgeContact& c : s.contacts->contacts()) {
+      const auto key = std::make_pair(c.point, c.edge);
+      if (!live.count(key)) step_energy += c.spring.fn * c.spring.fn / (2 * kn), ++step_events;  // made this step
+      now[key] = c.spring.fn;
+    }
+    for (const auto& [key, fn] : live)
+      if (!now.count(key)) step_energy += fn * fn / (2 * kn), ++step_events;  // let go this step, holding fn
+    live = std::move(now);
+    events_energy += step_energy, events += step_events;
     const double e = ke + s.blocks.strain_energy() + test::element_strain_energy(*s.cluster) + s.contacts->stored_energy();
+    if (step_events == 0) quiet = std::max(quiet, std::abs(e - e_last) / e0);
+    else eventful = std::max(eventful, (std::abs(e - e_last) - step_energy) / e0);
+    e_last = e;
     worst = std::max(worst, std::abs(e - e0) / e0);
+    over = std::max(over, (std::abs(e - e0) - events_energy) / e0);
     touching += !s.contacts->contacts().empty();
   });
   RunControl rc;
   rc.t_end = 1e9;
   rc.max_steps = 3000;
-  // At 0.5 x the stable step: the error is that of the contact's onset and release within a step
-  // (measured 2.1% at 0.8, 0.5% at 0.5, 1.8% at 0.4: it depends on where in a step each particle
-  // touches, not smoothly on dt).
-  rc.safety = 0.5;
+  rc.dt_every = 1000000;  // the first step held (see above); the safety is the default, 0.8
   rc.energy_guard = 0;  // the ledger's particle estimate swings by several percent; this test measures its own
   s.sch.run(rc);
-  EXPECT_GT(touching, 20);
-  EXPECT_LT(worst, 0.02);
+  std::printf("  energy: largest |E - E0| / E0 = %.3g over the impact (%ld steps in contact), %ld contacts made or "
+              "lost holding %.3g E0; largest step change without one %.3g E0, with one beyond their energy %.3g E0; dt %.3g s\n",
+              worst, touching, events, events_energy / e0, quiet, eventful, dt);
+  EXPECT_GT(touching, 10);
+  EXPECT_GT(events, 0);
+  EXPECT_LT(quiet, 1.4e-3);
+  EXPECT_LT(eventful, 1.4e-3);
+  EXPECT_LE(over, 0.0);
   // It did bounce: the cluster moves up at the end (momentum went into the block as well).
   EXPECT_GT(s.cluster->momentum()[1], 0.0);
-  std::printf("  energy: largest |E - E0| / E0 = %.3g over the impact (%ld steps in contact)\n", worst, touching);
 }
 
 namespace {
@@ -271,12 +312,18 @@ TEST(CouplingConservation, BlockSlidesOnInclineAtCoulombAcceleration) {
 }
 
 TEST(CouplingConservation, BlockSticksWhenFrictionHolds) {
-  // tan phi > tan theta: the block stays, moving only by the springs' elastic give (about
-  // m g sin(theta) / K_s = 1e-7 m), against the 2 cm it would slide frictionless in 0.1 s.
+  // tan phi > tan theta: the block stays, against the 2 cm it would slide frictionless in 0.1 s.
+  // It is released from the state the damped settle left (velocities zeroed), so all it can do
+  // without slipping is oscillate about its equilibrium, by no more than the whole elastic give
+  // of its load along the slope: the shear springs', m g sin(theta) / K_s with the whole load on
+  // one spring (K_s = G per contact, default_contact_law), plus the block's own shear strain over
+  // its height, rho g sin(theta) H^2 / G. That is 1.1e-7 m here; measured 4.3e-9 m.
   double travel = 0;
+  const double theta = 20 * M_PI / 180, rho = 2400, H = 0.1, G = test::elastic(2400, 3e9, 0.25).G;
+  const double give = 2 * rho * H * H * 9.81 * std::sin(theta) / G;  // the two parts are equal
   slide_acceleration(20, 25, 0.1, &travel);
-  std::printf("  incline, phi 25: travel %.3g m\n", travel);
-  EXPECT_LT(std::abs(travel), 1e-5);
+  std::printf("  incline, phi 25: travel %.3g m, elastic give %.3g m\n", travel, give);
+  EXPECT_LT(std::abs(travel), give);
 }
 
 TEST(CouplingConservation, SameResultOnOneAndTwoThreads) {
