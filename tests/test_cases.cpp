@@ -105,14 +105,29 @@ TEST(Cases, WaveBarErrorFallsWithLevel) {
   EXPECT_GT(rate, 0.8);  // first order at least (the kinks of the half-sine limit it below 2)
 }
 
-// Case A against the CHOLMOD fine-mesh reference (the precise one: it has the same fixed base)
-// and against the closed form, which ignores the base restraint: the model may be no further
-// from the closed form than the reference itself is, plus its own discretisation error.
+// Case A, each error against its own bound.
+// - The model against the CHOLMOD fine-mesh reference (level 4, the same fixed base): the linear
+//   triangles' error in a smooth field is of order (h / H)^2 = (1 m / 20 m)^2 = 0.25%; bound twice
+//   that, 0.5% (measured 0.23% in L2, 0.12% at the top).
+// - The reference against the closed form of free sides in plane strain, pinned here from the
+//   scene's numbers (rho 2000, E 30 GPa, nu 0.25, H 20 m, g 9.81), not from the app's Material:
+//   u_top = -rho g (1 - nu^2) H^2 / (2 E). The base restraint (no lateral strain at y = 0) can only
+//   stiffen the column, and at the most, lateral strain restrained everywhere, the compliance is
+//   (1 + nu)(1 - 2 nu) / (1 - nu) instead of 1 - nu^2: so the reference's top lies between 0.889
+//   and 1 times the closed form's (measured 0.9927). The app's own closed form must be this one.
 TEST(Cases, GravityColumnMatchesReferenceAndClosedForm) {
   const auto s = run_case("gravity_column", "", "gc0");
   RecordProperty("uy_rel_l2_ref", std::to_string(err(s, "uy_rel_l2_ref")));
-  EXPECT_LT(err(s, "uy_rel_l2_ref"), 0.01);  // 1 m cells against level 4: measured 0.23%
-  EXPECT_LT(err(s, "uy_rel_l2"), val(s, "closed_form_vs_ref_uy_rel_l2") + err(s, "uy_rel_l2_ref") + 1e-3);
+  const double rho = 2000, E = 30e9, nu = 0.25, H = 20, g = 9.81;
+  const double top_cf = -rho * g * (1 - nu * nu) * H * H / (2 * E) * 1e3;  // mm
+  const double stiffest = (1 + nu) * (1 - 2 * nu) / (1 - nu) / (1 - nu * nu);
+  EXPECT_NEAR(val(s, "uy_top_closed_mm"), top_cf, 1e-12 * std::abs(top_cf));
+  EXPECT_LT(err(s, "uy_rel_l2_ref"), 0.005);
+  EXPECT_NEAR(val(s, "uy_top_mm"), val(s, "uy_top_ref_mm"), 0.005 * std::abs(val(s, "uy_top_ref_mm")));
+  const double ratio = val(s, "uy_top_ref_mm") / top_cf;
+  RecordProperty("reference_top_over_closed_form", std::to_string(ratio));
+  EXPECT_LT(ratio, 1.0);
+  EXPECT_GT(ratio, stiffest);
   EXPECT_LT(err(s, "sigma_yy_rel_l2"), 0.06);  // the base restraint disturbs sigma_yy over the bottom metres
   EXPECT_LT(s.at("energy").at("balance_error").get<double>(), 1e-3);
   EXPECT_GT(s.at("energy").at("damping").get<double>(), 0.0);  // it got there through damping
