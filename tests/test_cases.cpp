@@ -135,14 +135,19 @@ TEST(Cases, GravityColumnMatchesReferenceAndClosedForm) {
 
 // Case B on both FEM meshes: the elastic stage follows the plane-strain modulus E/(1-nu^2) (the
 // fixed ends stiffen it by a few percent), and the peak stress is the Mohr-Coulomb uniaxial
-// strength 2C cos(phi)/(1 - sin(phi)) = 12.87 MPa of a plane-strain sample, within 5% for the
-// end restraint.
+// strength 2C cos(phi)/(1 - sin(phi)) of a plane-strain sample, within 5% for the end restraint.
+// Both references are computed here from the scenes' numbers (E 30 GPa, nu 0.25, C 3 MPa,
+// phi 40 degrees: 32.0 GPa and 12.87 MPa), not from the app's Material, and the app's own
+// must equal them.
 TEST(Cases, UniaxialCompressionElasticSlopeAndPeakOnBothMeshes) {
+  const double E = 30e9, nu = 0.25, C = 3e6, phi = 40 * M_PI / 180;
+  const double modulus = E / (1 - nu * nu) / 1e9, ucs = 2 * C * std::cos(phi) / (1 - std::sin(phi)) / 1e6;
   for (const std::string scene : {"uniaxial_compression", "uniaxial_compression_cross"}) {
     const auto s = run_case("uniaxial_compression", "--scene " + std::string(CDEM_SOURCE_DIR) + "/scenes/" + scene + ".json",
                             scene);
-    const double slope = val(s, "elastic_slope_gpa"), modulus = val(s, "plane_strain_modulus_gpa");
-    const double peak = val(s, "peak_stress_mpa"), ucs = val(s, "mohr_coulomb_ucs_mpa");
+    EXPECT_NEAR(val(s, "plane_strain_modulus_gpa"), modulus, 1e-12 * modulus) << scene;
+    EXPECT_NEAR(val(s, "mohr_coulomb_ucs_mpa"), ucs, 1e-12 * ucs) << scene;
+    const double slope = val(s, "elastic_slope_gpa"), peak = val(s, "peak_stress_mpa");
     RecordProperty(scene + "_peak_mpa", std::to_string(peak));
     EXPECT_NEAR(slope, modulus, 0.05 * modulus) << scene;
     EXPECT_NEAR(peak, ucs, 0.05 * ucs) << scene;
