@@ -2,6 +2,7 @@
 // programmed burn and dE = -p dV by the work of the elements' corner forces.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -92,29 +93,93 @@ TEST(JwlBlock, ProgrammedBurnReachesTheChapmanJouguetState) {
   EXPECT_LT(r.worst, 1e-9);
 }
 
-// Energy accounting on a block in 2D: a 0.2 m square of explosive (40 x 40 cells), detonated at
-// its centre, bursts into free space for 40 us; its elements stretch and shear. The chemical
-// energy released (all of it: the burn is over by 21 us) is what the products did as work on
-// the nodes (ledger: explosive) plus what remains in them (their internal energy); the work is
-// all kinetic here, and equals the kinetic energy to round-off, since the debit is the ledger's
-// own pairing of force and motion (bound 1e-9 relative; sums of ~10^4 terms).
-TEST(JwlBlock, BurstReleasedEqualsWorkPlusWhatRemainsInTheGas) {
-  BlockRun r(tnt_block_scene(0.2, 0.2, 40, 40, {0.1, 0.1}, 6930, 4e-5));
-  const long steps = r.sch.run(r.s.time).steps;
+namespace {
+// The block burst below at time.safety `safety`: released, kinetic energy, the gas's energy from
+// the closed-form isentropes, the worst and mean relative difference of the elements' pressures
+// from their isentropes', the ledger's explosive work and worst balance.
+struct BurstAccount {
+  double released = 0, block_released = 0, kinetic = 0, gas = 0, p_worst = 0, p_mean = 0, explosive = 0, worst = 0;
+  long steps = 0;
+};
+BurstAccount block_burst(double safety) {
+  nlohmann::json j = tnt_block_scene(0.2, 0.2, 40, 40, {0.1, 0.1}, 6930, 4e-5);
+  j["time"]["safety"] = safety;
+  BlockRun r(j);
+  const JwlParams J{371.2e9, 3.2e9, 4.2, 0.95, 0.3, 7.0e9, 6930};  // the scene's (tnt_json)
+  const int ne = r.b.num_elements();
+  auto twice_area = [&](const std::vector<double>& x, int e) {
+    const auto& t = r.b.tri[e];
+    return (x[2 * t[1]] - x[2 * t[0]]) * (x[2 * t[2] + 1] - x[2 * t[0] + 1]) -
+           (x[2 * t[2]] - x[2 * t[0]]) * (x[2 * t[1] + 1] - x[2 * t[0] + 1]);
+  };
+  auto isentrope_p = [&](double C, double V) { return J.A * std::exp(-J.R1 * V) + J.B * std::exp(-J.R2 * V) + C * std::pow(V, -1 - J.w); };
+  std::vector<double> C(ne, 0.0), x_prev = r.b.x, x_last = r.b.x;
+  std::vector<char> burnt(ne, 0);
   const JwlBlock& jb = *r.b.jwl(0);
-  const EnergyLedger l = r.sch.ledger();
-  const double work = jb.work(r.b.tri.data(), r.b.v.data(), r.b.elem_force.data());
-  const double gas = jb.internal_energy();
-  std::printf("block burst: released %.6g J/m, work %.6g, gas %.6g, kinetic %.6g, worst balance %.3g, %ld steps\n",
-              jb.released(), work, gas, l.kinetic, r.worst, steps);
-  EXPECT_NEAR(jb.released(), 0.2 * 0.2 * 7.0e9, 1e-9 * jb.released());  // all burned
-  EXPECT_DOUBLE_EQ(l.explosive, work);
-  // The debited work and the internal energy add up to the release (the pending step's work, in
-  // the work and not yet debited, is the difference: well under a percent of it).
-  EXPECT_NEAR(jb.released(), work + gas, 0.01 * jb.released());
-  EXPECT_GT(work, 0.05 * jb.released());
-  EXPECT_NEAR(l.kinetic, work, 1e-9 * work);
-  EXPECT_LT(r.worst, 1e-9);
+  r.sch.add_observer([&](const StepInfo&, const RunResult&) {
+    // This step's pressures were computed at its start, at x(n) (x_prev here).
+    for (int e = 0; e < ne; ++e) {
+      if (burnt[e] || jb.burn()[e] < 1) continue;
+      const double V = twice_area(x_prev, e) / twice_area(r.b.x0, e);
+      C[e] = (jb.pressure()[e] - isentrope_p(0, V)) * std::pow(V, 1 + J.w);
+      burnt[e] = 1;
+    }
+    x_last = x_prev, x_prev = r.b.x;
+  });
+  BurstAccount a;
+  a.steps = r.sch.run(r.s.time).steps;
+  for (int e = 0; e < ne; ++e) {
+    EXPECT_TRUE(burnt[e]) << "element " << e;
+    const double S0 = 0.5 * twice_area(r.b.x0, e), V = twice_area(r.b.x, e) / twice_area(r.b.x0, e);
+    a.gas += S0 * (J.A / J.R1 * std::exp(-J.R1 * V) + J.B / J.R2 * std::exp(-J.R2 * V) + C[e] / J.w * std::pow(V, -J.w));
+    const double Vl = twice_area(x_last, e) / twice_area(r.b.x0, e), ps = isentrope_p(C[e], Vl);
+    const double rel = std::abs(jb.pressure()[e] - ps) / ps;
+    a.p_worst = std::max(a.p_worst, rel), a.p_mean += rel / ne;
+  }
+  a.released = 0.2 * 0.2 * J.E0;
+  a.block_released = jb.released();
+  a.kinetic = r.sch.ledger().kinetic, a.explosive = r.sch.ledger().explosive, a.worst = r.worst;
+  std::printf("block burst at %.2f: released %.6g J/m, kinetic %.6g, gas (isentropes) %.6g, gas (block) %.6g; "
+              "(gas + kinetic - released) / released %.3g; pressures off their isentropes by %.3g at the worst, "
+              "%.3g in the mean; worst balance %.3g, %ld steps\n",
+              safety, a.released, a.kinetic, a.gas, jb.internal_energy(), (a.gas + a.kinetic - a.released) / a.released,
+              a.p_worst, a.p_mean, a.worst, a.steps);
+  return a;
+}
+}  // namespace
+
+// Energy accounting on a block in 2D: a 0.2 m square of explosive (40 x 40 cells), detonated at
+// its centre, bursts into free space for 40 us; its elements stretch and shear. Each term is
+// computed its own way:
+// - released: E0 times the square's area (the burn is over by 21 us);
+// - the work the products did: the nodes' kinetic energy (the ledger's, from the velocities), all
+//   there is here;
+// - what remains in the gas: from the closed-form isentrope (jwl.hpp), not from the block's
+//   bookkeeping. FEM elements never die, and once an element has burnt (F = 1) its products
+//   follow dE = -p dV, the isentrope through its state at that moment: E_s(V) = A/R1 e^(-R1 V) +
+//   B/R2 e^(-R2 V) + C/w V^-w, p_s = A e^(-R1 V) + B e^(-R2 V) + C V^-(1+w), each element's C
+//   from its pressure and relative volume at the first step it is burnt. The gas's energy is
+//   sum S0 E_s(V) at the end, and each element's pressure must be its isentrope's.
+// The block debits each element with its corner forces' work in the ledger's pairing. Its energy
+// when its pressure is computed at step n holds the work up to v(n-1/2) only, half a step behind
+// its volume, so the products follow their isentropes to first order in the step (not second):
+// measured (gas + kinetic - released) / released -2.8e-3, -1.1e-3, -5.3e-4 and mean pressure
+// errors 1.9%, 0.90%, 0.44% at safety 0.8, 0.4 and 0.2. So the checks: at the default 0.8, the
+// account within 0.5% and the mean pressure within 4% (the first-order error, twice measured);
+// at 0.4, both smaller by at least 1.8 x (first order: 2). The kinetic energy equals the ledger's
+// work of the products' forces to round-off (bound 1e-9 relative; sums of ~10^4 terms).
+TEST(JwlBlock, BurstReleasedEqualsWorkPlusWhatRemainsInTheGas) {
+  const BurstAccount a = block_burst(0.8), b = block_burst(0.4);
+  EXPECT_NEAR(a.block_released, a.released, 1e-9 * a.released);  // all burned
+  const double ea = std::abs(a.gas + a.kinetic - a.released) / a.released;
+  const double eb = std::abs(b.gas + b.kinetic - b.released) / b.released;
+  EXPECT_LT(ea, 5e-3);
+  EXPECT_LT(a.p_mean, 0.04);
+  EXPECT_GT(ea / eb, 1.8);
+  EXPECT_GT(a.p_mean / b.p_mean, 1.8);
+  EXPECT_GT(a.kinetic, 0.05 * a.released);
+  EXPECT_NEAR(a.kinetic, a.explosive, 1e-9 * a.explosive);
+  EXPECT_LT(a.worst, 1e-9);
 }
 
 // A block of explosive is a charge as a whole: its 'charges' entry gives the detonation and no
