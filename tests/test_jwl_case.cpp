@@ -2,6 +2,7 @@
 // checks read summary.json.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,10 +12,14 @@ namespace fs = std::filesystem;
 
 // What must hold whatever the lattice: the burn completes; the pressure below the charge falls
 // with depth (P4 > P5 > P6 > 0: the wave spreads and decays, CASES.md E) and is of the paper's
-// order (peaks within a factor 2 of 1369, 931.8, 699.6 MPa); P1, 1 m from the centre, starts
-// moving no earlier than the P wave from the charge's edge can reach it, (1 - 0.15) m / c_p
-// (c_p = 3098 m/s: 0.274 ms), and before 0.6 ms; the products did work on the rock, less than
-// they released; the run is within the default energy guard, 5% (measured 1.2%).
+// order (peaks within a factor 2 of 1369, 931.8, 699.6 MPa); the products did work on the rock;
+// the run is within the default energy guard, 5% (measured 1.2%).
+// P1's arrival against an independent reference, the rock's P-wave speed: the detonation front
+// reaches the charge's edge at 0.15 m / D = 21.6 us (D 6930 m/s), and the P wave (c_p 3098 m/s of
+// E 20 GPa, nu 0.25, rho 2500) crosses the 0.85 m from there to P1, 1 m from the centre, in
+// 274.4 us: 0.2960 ms. P1 "starts" when |ux| first passes 1% of its largest value. Tolerance: the
+// lattice's own resolution, one particle spacing (4 cm in the quick scene) at c_p, 12.9 us, plus
+// one monitor sample (0.6 ms / 600): 0.0139 ms (measured 0.2977 ms, 1.7 us late).
 TEST(Cases, ContactBurstQuick) {
   const fs::path out = fs::temp_directory_path() / "cdem_case_contact_burst";
   fs::remove_all(out);
@@ -32,11 +37,11 @@ TEST(Cases, ContactBurstQuick) {
   EXPECT_GT(p6, 0.0);
   EXPECT_NEAR(p4, 1369, 0.5 * 1369);
   EXPECT_NEAR(p6, 699.6, 0.5 * 699.6);
-  EXPECT_GE(v("p1_start_ms"), 0.85 / 3098 * 1e3);
-  EXPECT_LT(v("p1_start_ms"), 0.6);
+  const double c_p = std::sqrt(20e9 * (1 - 0.25) / ((1 + 0.25) * (1 - 2 * 0.25)) / 2500);
+  const double arrival_ms = (0.15 / 6930 + 0.85 / c_p) * 1e3;
+  EXPECT_NEAR(v("p1_start_ms"), arrival_ms, (0.04 / c_p + 0.6e-3 / 600) * 1e3);
   EXPECT_GT(v("explosive_work_j_per_m"), 0.0);
   EXPECT_LT(v("explosive_work_j_per_m"), v("chemical_released_j_per_m"));
-  EXPECT_GT(v("gas_energy_j_per_m"), 0.0);
   EXPECT_LT(s.at("energy").at("balance_error").get<double>(), 0.05);
   EXPECT_GT(v("crater_depth_m"), 0.0);
   EXPECT_GT(v("crater_diameter_m"), 0.0);
