@@ -1,9 +1,9 @@
-// Case D of CASES.md: a steel blade cutting a 3 m x 1 m cohesive-frictional soil (PCMM particles).
+// Case D of docs/cases.md: a steel blade cutting a 3 m x 1 m cohesive-frictional soil (PCMM particles).
 //
 // 1. The soil (151 x 51 particles, R 0.01 m) is brought to its geostatic state: gravity with local
 //    damping until the unbalanced force falls below the scene's ratio (blade absent).
 // 2. The blade (an elastic triangle block, meshes/blade.vtu) is driven on its back face at 0.1 m/s
-//    toward the soil; the soil-blade contact is libcoupling's point-edge contact set (METHOD.md 8,
+//    toward the soil; the soil-blade contact is libcoupling's point-edge contact set (docs/method.md 8,
 //    point_edge_contacts.hpp). Monitors: P1-P3 (top surface, vertical displacement from the geostatic
 //    state), P4 (bulk stress), the soil's push on the blade, and the soil's kinetic and strain
 //    energy.
@@ -223,7 +223,7 @@ int main(int argc, char** argv) {
     soil->set_gravity(scene.gravity[0] / cut.density_scale, scene.gravity[1] / cut.density_scale);
     scene.materials.at(model->second.material).rho /= cut.density_scale;
 
-    // 3. The geostatic state: gravity with local damping to equilibrium (CASES.md D).
+    // 3. The geostatic state: gravity with local damping to equilibrium (docs/cases.md D).
     fs::create_directories(opt.out);
     const bool progress = isatty(STDERR_FILENO) && !std::getenv("CI");
     const auto wall0 = std::chrono::steady_clock::now();

@@ -1,6 +1,6 @@
-// Case E of CASES.md (paper 4.2): a TNT charge bursting at the top surface of soft rock.
+// Case E of docs/cases.md (paper 4.2): a TNT charge bursting at the top surface of soft rock.
 //
-// A half-disc of TNT (JWL, METHOD.md 7) of radius 0.15 m sits flush with the top of an 8 m x 2 m
+// A half-disc of TNT (JWL, docs/method.md 7) of radius 0.15 m sits flush with the top of an 8 m x 2 m
 // Mohr-Coulomb rock of 40501 PCMM particles; it is detonated at its centre by a programmed burn
 // (charge.hpp). The bottom, left and right sides are non-reflecting (particle_dashpots.hpp).
 // Reported against the paper: the horizontal displacement of P1-P3 on the surface (P1's start

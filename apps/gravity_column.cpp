@@ -1,4 +1,4 @@
-// Case A of CASES.md: a 20 m x 20 m elastic rock column under gravity, bottom fixed, brought to
+// Case A of docs/cases.md: a 20 m x 20 m elastic rock column under gravity, bottom fixed, brought to
 // static equilibrium by local damping.
 //
 // Along x = 10 m the profile is compared with

@@ -1,4 +1,4 @@
-// Case B of CASES.md: uniaxial compression of a 0.1 m x 0.2 m Mohr-Coulomb rock sample. The bottom
+// Case B of docs/cases.md: uniaxial compression of a 0.1 m x 0.2 m Mohr-Coulomb rock sample. The bottom
 // is fixed; the top is fixed horizontally and driven down slowly; local damping keeps it
 // quasi-static; the top's velocity ramps up over 2 ms so the start sends no shock. Reports the mean axial stress (top reaction / width, compression positive)
 // against the axial strain, its peak, and for reference the plane-strain elastic slope

@@ -1,4 +1,4 @@
-// Case F of CASES.md: a water column (PCMM particles, G = 0) released against stacked blocks in a
+// Case F of docs/cases.md: a water column (PCMM particles, G = 0) released against stacked blocks in a
 // tank, and the water-only dam break.
 //
 // The water is held at t < 0 by a gate that is removed at t = 0; it runs along the floor and hits

@@ -1,4 +1,4 @@
-// Case C of CASES.md: a half-sine velocity pulse in a 20 m x 0.6 m elastic rock bar.
+// Case C of docs/cases.md: a half-sine velocity pulse in a 20 m x 0.6 m elastic rock bar.
 //
 // The left end is driven in x; the right end is fixed. At x = 10 m the velocity and sigma_xx are
 // compared with the 1D closed form for a bar with free sides, whose wave speed in plane strain is

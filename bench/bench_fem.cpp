@@ -1,5 +1,5 @@
 // Throughput of the block solver (Google Benchmark). One element-step is the strain, the stress and
-// the nodal forces of one element. Run: build/bench/bench_fem (see README for the figures).
+// the nodal forces of one element. Run: build/bench/bench_fem (docs/performance.md gives the figures).
 //   BM_ElementUpdate/<model>/<threads>  the element loop alone (no gather, no integration)
 //   BM_Step/<threads>                   a whole scheduler step of the wave bar at level 2
 #include <benchmark/benchmark.h>

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The blade of case D (CASES.md D): a steel plate 0.05 m thick, inclined 60 degrees to the
+"""The blade of case D (docs/cases.md D): a steel plate 0.05 m thick, inclined 60 degrees to the
 horizontal, its bottom and top cut horizontally (a parallelogram). The front-bottom corner (the
 cutting tip) is at TIP; the plate leans back (away from the soil, which lies at x > TIP x).
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Each PCMM model's difference from the FEM model of the same case (CASES.md "What every case
+"""Each PCMM model's difference from the FEM model of the same case (docs/cases.md "What every case
 reports": the error against the FEM model at the same resolution).
 
 Usage: /usr/bin/python3 scripts/compare_models.py OUT_PREFIX RUN_DIR [RUN_DIR ...]

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the README's pictures in docs/img/ from fresh level-0 runs of cases A, B and C:
+# Regenerates the pictures in docs/img/ from fresh level-0 runs of cases A, B and C:
 # the case figures (scripts/plot_case.py) and field snapshots rendered from the VTK output with
 # VTK's own reader (scripts/render_frame.py), which also shows that ParaView reads the files.
 set -euo pipefail

@@ -4,7 +4,7 @@
     /usr/bin/python3 scripts/plot_blade_soil.py OUT [OUT2 ...] [--labels a,b,...] [--png PREFIX]
 
 - OUT/blade_soil_displacement.png: P1-P3 vertical displacement against time (figure 19), with the
-  paper's points (CASES.md D: P1 rises from 3.9 s to a peak of 0.62 m at 20 s, then drops to
+  paper's points (docs/cases.md D: P1 rises from 3.9 s to a peak of 0.62 m at 20 s, then drops to
   -0.27 m at 30 s);
 - OUT/blade_soil_p4.png: P4 bulk stress against time (figure 20), with the paper's -0.11 MPa at
   27.5 s;

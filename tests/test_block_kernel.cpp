@@ -1,4 +1,4 @@
-// The constant-strain triangle kernel inside the block solver (METHOD.md 5): patch test and
+// The constant-strain triangle kernel inside the block solver (docs/method.md 5): patch test and
 // objectivity under rigid motion.
 #include <gtest/gtest.h>
 
@@ -98,7 +98,7 @@ TEST(BlockKernel, RigidTranslationOfPrestressedBodyLeavesStressUnchanged) {
 }
 
 // A rigid rotation through 90 degrees in 2000 steps: the Jaumann term (Hughes-Winget rotation,
-// METHOD.md 5 Open) must carry the stress with the body, keep its principal values, and add no
+// docs/method.md 5 Open) must carry the stress with the body, keep its principal values, and add no
 // spurious strain. The nodes are moved by the exact rotation of each step's angle 2 atan(w/2).
 TEST(BlockKernel, RigidRotationKeepsPrincipalStressesAndTurnsTheTensor) {
   BlockSolver b = patch_block();

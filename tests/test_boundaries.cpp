@@ -1,4 +1,4 @@
-// Boundary conditions of METHOD.md 10: prescribed velocity functions and the viscous
+// Boundary conditions of docs/method.md 10: prescribed velocity functions and the viscous
 // (Lysmer-Kuhlemeyer) non-reflecting boundary.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The case executables of cases A, B and C, run as a user runs them; the checks read summary.json
-// (DESIGN.md: checks read summary.json, never the log).
+// (docs/design.md: checks read summary.json, never the log).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,7 +85,7 @@ TEST(Cases, OutputFramesReadBackInVtk) {
 // Case C against the 1D closed form. The error must fall with --level (each level halves the
 // cell size). It falls toward a floor of about 1.7%: the 1D closed form ignores the bar's
 // 0.6 m height (the front of the pulse is two-dimensional), which no refinement removes; the
-// same runs on a 0.2 m bar reach 0.6% at level 2 (README). So the rate is measured on the
+// same runs on a 0.2 m bar reach 0.6% at level 2 (docs/performance.md). So the rate is measured on the
 // successive differences e(K) - e(K+1), which remove the floor: measured 1.3.
 TEST(Cases, WaveBarErrorFallsWithLevel) {
   std::vector<double> e;
@@ -156,7 +156,7 @@ TEST(Cases, UniaxialCompressionElasticSlopeAndPeakOnBothMeshes) {
   }
 }
 
-// Case A with PCMM particles (CASES.md: cross, 389 particles, delta 0.01 m) against the same
+// Case A with PCMM particles (docs/cases.md: cross, 389 particles, delta 0.01 m) against the same
 // CHOLMOD reference as the FEM model: the cross lattice's equilateral elements are the FEM cross
 // mesh's, so its error is of the FEM's size (measured 0.29%; the FEM's is 0.23%).
 TEST(Cases, GravityColumnPcmmCross) {

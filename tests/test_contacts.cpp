@@ -1,4 +1,4 @@
-// Contacts between particles (METHOD.md 2): the bin-grid candidate lists against brute force, the
+// Contacts between particles (docs/method.md 2): the bin-grid candidate lists against brute force, the
 // rebuild rule, the exact touching lists, and the counter-clockwise 30-degree-pruned contact lists.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -74,7 +74,7 @@ ContactLists contacts(const Cloud& c, double delta, double skin = 0.1) {
   return out;
 }
 
-// The rule of METHOD.md 2 written the slow, obvious way: atan2 angles in degrees, sorted by
+// The rule of docs/method.md 2 written the slow, obvious way: atan2 angles in degrees, sorted by
 // (angle, index); while the smallest cyclic gap (first by list position on ties) is below 30
 // degrees, drop the farther of its pair (higher index on equal distances).
 std::vector<int> reference_contacts(const Cloud& c, int i, double delta) {

@@ -327,7 +327,7 @@ TEST(CouplingConservation, BlockSticksWhenFrictionHolds) {
 }
 
 TEST(CouplingConservation, SameResultOnOneAndTwoThreads) {
-  // DESIGN.md "Threads": the contact set computes in a fixed order, so the run is bit-identical.
+  // docs/design.md "Threads": the contact set computes in a fixed order, so the run is bit-identical.
   std::vector<double> x1, x2;
   for (int threads : {1, 2}) {
     set_threads(threads);

@@ -1,5 +1,5 @@
 // The point-edge contact set's parts: the broad phase against brute force, the spring law of
-// P21-P22, and the contact rules at vertices and across chained edges (METHOD.md 8).
+// P21-P22, and the contact rules at vertices and across chained edges (docs/method.md 8).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The superposition weights of cover.hpp (METHOD.md 4, Open): the paper's clique rule against the
+// The superposition weights of cover.hpp (docs/method.md 4, Open): the paper's clique rule against the
 // even-cover mode, measured with the CGAL validator (validator.hpp) on the three packings.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The JWL explosive (METHOD.md 7, P25) and its programmed burn in a particle set (charge.hpp).
+// The JWL explosive (docs/method.md 7, P25) and its programmed burn in a particle set (charge.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -226,7 +226,7 @@ TEST(ChargeInput, ErrorsNameTheKey) {
 
 namespace {
 // Case E in small: a half-disc charge of radius `rc` flush with the top of a lattice of case E's
-// rock (CASES.md E), at its centre, detonated there at t = 0; the left, right and bottom sides
+// rock (docs/cases.md E), at its centre, detonated there at t = 0; the left, right and bottom sides
 // viscous, the top free. 81 x 61 particles of r 5 mm: 4941 particles, two gather chunks.
 struct SmallBurst {
   Scene s;
@@ -314,7 +314,7 @@ TEST(ChargeEnergy, BurstInRockReleasedEqualsWorkOnTheRockPlusWhatRemainsInTheGas
   EXPECT_LT(worst, 0.04);
 }
 
-// DESIGN.md "Threads": the charge's passes (pressures, work, debit) write each result from one
+// docs/design.md "Threads": the charge's passes (pressures, work, debit) write each result from one
 // thread and the explosive forces go through the rock's fixed-order gather, so a burst in rock
 // over two gather chunks gives the same bits on 1 and 2 threads.
 TEST(ChargeEnergy, OneAndTwoThreadsGiveTheSameBits) {

@@ -11,7 +11,7 @@
 namespace fs = std::filesystem;
 
 // What must hold whatever the lattice: the burn completes; the pressure below the charge falls
-// with depth (P4 > P5 > P6 > 0: the wave spreads and decays, CASES.md E) and is of the paper's
+// with depth (P4 > P5 > P6 > 0: the wave spreads and decays, docs/cases.md E) and is of the paper's
 // order (peaks within a factor 2 of 1369, 931.8, 699.6 MPa); the products did work on the rock;
 // the run is within the default energy guard, 5% (measured 1.2%).
 // P1's arrival against an independent reference, the rock's P-wave speed: the detonation front

@@ -1,4 +1,4 @@
-// Tests of the Mohr-Coulomb + tension cutoff return (METHOD.md 6).
+// Tests of the Mohr-Coulomb + tension cutoff return (docs/method.md 6).
 //
 // Most region tests run "backwards": pick the returned stress sigma on the target face / edge / corner,
 // pick positive multipliers lambda, and build the trial as sigma + sum lambda D m. The return must then
@@ -226,7 +226,7 @@ TEST(MohrCoulomb, EachRegionReturnsTheKnownAnswer) {
         for (int a : tg.active) EXPECT_NEAR(f[a], 0.0, kRel * sc);
         for (double v : f) EXPECT_LE(v, kRel * sc);
         // Consistency: s_trial - s_returned == D dep (the correction is the whole vector lambda D m,
-        // including the intermediate stress: the "unmapped s2" pitfall of METHOD.md 6).
+        // including the intermediate stress: the "unmapped s2" pitfall of docs/method.md 6).
         const V3 Dde = D_times(m, de);
         for (int i = 0; i < 3; ++i) EXPECT_NEAR(trial[i] - sig[i], Dde[i], kRel * sc);
       }
@@ -235,7 +235,7 @@ TEST(MohrCoulomb, EachRegionReturnsTheKnownAnswer) {
   }
 }
 
-// The tension return must move the intermediate and minor stresses by the Lame term (METHOD.md 6
+// The tension return must move the intermediate and minor stresses by the Lame term (docs/method.md 6
 // pitfall "unmapped intermediate stress"): s2 and s3 drop by (K - 2G/3) lambda, not zero.
 TEST(MohrCoulomb, TensionReturnMapsIntermediateStress) {
   const Material m = make_material(40, 0);
@@ -287,7 +287,7 @@ TEST(MohrCoulomb, TensionCutoffCappedByMcApex) {
   EXPECT_LE(u[0], apex * (1 + kRel));
 }
 
-// METHOD.md 6 pitfall "round-off choosing the sector": trials exactly on an edge and one or a few ulps
+// docs/method.md 6 pitfall "round-off choosing the sector": trials exactly on an edge and one or a few ulps
 // off it (either side, any order) must give the same result to round-off. Tolerance 1e-10 relative:
 // an ulp change in the trial may change the result only by a few ulps.
 TEST(MohrCoulomb, SectorRoundoffIsHarmless) {

@@ -284,7 +284,7 @@ struct PaperCase {
   int paper;
 };
 
-// The paper's random models (CASES.md). Measured with seeds 1-10: A 1974-2032 (+0.4 % to +3.4 %),
+// The paper's random models (docs/cases.md). Measured with seeds 1-10: A 1974-2032 (+0.4 % to +3.4 %),
 // B 2365-2400 (+5.3 % to +6.9 %), C 5245-5377 (+4.0 % to +6.6 %). The 10 % bound: the paper's own
 // three packings are not equally dense (at one packing density and radius law, they imply counts
 // about 5 % apart), and the seed spread is about 1.5 %. A packing 10 % sparser than ours (e.g.

@@ -1,4 +1,4 @@
-// The PCMM element system (METHOD.md 3 and 4): the paper's clusters, each creation condition,
+// The PCMM element system (docs/method.md 3 and 4): the paper's clusters, each creation condition,
 // and the superposition count N.
 #include <gtest/gtest.h>
 
@@ -48,7 +48,7 @@ Cloud ring(int n, double rho, double radius, double delta) {
 
 }  // namespace
 
-// METHOD.md 4: three mutually touching particles store T123, T231, T312 (3 elements, N = 3).
+// docs/method.md 4: three mutually touching particles store T123, T231, T312 (3 elements, N = 3).
 TEST(PcmmElements, ThreeParticleClusterGivesThreeElements) {
   Cloud c = ring(3, 1.0 / std::sqrt(3.0), 0.5, 0.01);  // side 1, touching
   c.update();
@@ -174,7 +174,7 @@ TEST(PcmmElements, NonTouchingPairIsRejected) {
   EXPECT_EQ(c.elems.size(), 3);
 }
 
-// METHOD.md 3 "Subtlety": a corner particle whose two neighbours are 270 degrees apart
+// docs/method.md 3 "Subtlety": a corner particle whose two neighbours are 270 degrees apart
 // counter-clockwise (90 degrees the other way) makes the element only on the 90-degree side.
 TEST(PcmmElements, GapOfHalfTurnOrMoreSpansNoTriangle) {
   Cloud c;
@@ -200,7 +200,7 @@ int naive_orientation(const std::vector<double>& x, int a, int b, int c) {
 }
 }  // namespace
 
-// METHOD.md 3 "Subtlety", decided exactly (CGAL's filtered orientation). Three points on the
+// docs/method.md 3 "Subtlety", decided exactly (CGAL's filtered orientation). Three points on the
 // line y = 3x, with x chosen so that 3x is a double (checked: fma(3, x, -y) is 0 only when
 // y = 3x exactly): host a between b and c, so both gaps at a are exactly 180 degrees and neither
 // spans a triangle. Rounding the host-relative differences makes the naive determinant claim one

@@ -1,4 +1,4 @@
-// The PCMM particle solver (METHOD.md 1-5): patch test on the lattices, conservation through
+// The PCMM particle solver (docs/method.md 1-5): patch test on the lattices, conservation through
 // element deletion and creation, the exact skip of unchanged hosts, and determinism.
 #include <gtest/gtest.h>
 
@@ -238,7 +238,7 @@ TEST(PcmmSolver, LeadersEqualASearchOfAllKeysEveryStep) {
   }
 }
 
-// DESIGN.md: the incremental element update (only hosts whose contact list changed, plus the
+// docs/design.md: the incremental element update (only hosts whose contact list changed, plus the
 // gaps that failed) must equal the from-scratch update every step. 2000 steps of a collapse,
 // each way: identical element sets and identical particle state, bit for bit.
 TEST(PcmmSolver, ExactSkipEqualsFullRebuild) {

@@ -30,7 +30,7 @@ class RecordingSolver : public Solver {
 };
 }  // namespace
 
-// DESIGN.md "One step": topology, clear, internal, contact, boundary, integrate, observers,
+// docs/design.md "One step": topology, clear, internal, contact, boundary, integrate, observers,
 // next dt; the trace records the scheduler's phases and the solver's calls in the order they ran.
 TEST(Scheduler, StepOrderIsFixed) {
   std::vector<std::string> log;
@@ -106,7 +106,7 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
 }
 }  // namespace
 
-// DESIGN.md "Threads": forces are gathered in a fixed order and reductions are chunked
+// docs/design.md "Threads": forces are gathered in a fixed order and reductions are chunked
 // independently of the thread count, so 1 and 2 threads give the same bits.
 TEST(Scheduler, OneAndTwoThreadsGiveIdenticalResults) {
   const BlockSolver one = wave_bar_run(1), two = wave_bar_run(2);

@@ -1,4 +1,4 @@
-// Tests of the static CST reference solve (static_elastic.hpp; CASES.md case A, METHOD.md 5 and 9).
+// Tests of the static CST reference solve (static_elastic.hpp; docs/cases.md case A, docs/method.md 5 and 9).
 #include "cdem/fem/static_elastic.hpp"
 
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 namespace cdem {
 namespace {
 
-// Case A's material and geometry (CASES.md A).
+// Case A's material and geometry (docs/cases.md A).
 constexpr double kH = 20, kRho = 2000, kE = 30e9, kNu = 0.25, kG = 9.81;
 
 // A deterministic value in [-1, 1] from an integer, so the perturbed mesh is the same on every
@@ -97,8 +97,8 @@ TEST(StaticElastic, PatchTestReproducesAffineFieldOnIrregularMesh) {
   }
 }
 
-// --- Gravity column (CASES.md case A) -----------------------------------------------------------------
-// The CASES.md closed form, sigma_xx = sigma_xy = 0, sigma_yy = -rho g (H - y), is the exact continuum
+// --- Gravity column (docs/cases.md case A) -----------------------------------------------------------------
+// The docs/cases.md closed form, sigma_xx = sigma_xy = 0, sigma_yy = -rho g (H - y), is the exact continuum
 // stress of a plane-strain column whose sides and top are free. Its displacement is
 //   u_x = nu (1 + nu) rho g (H - y)(x - xc) / E,
 //   u_y = -rho g (1 - nu^2)/E (H y - y^2/2) + nu (1 + nu) rho g (x - xc)^2 / (2E),
@@ -106,7 +106,7 @@ TEST(StaticElastic, PatchTestReproducesAffineFieldOnIrregularMesh) {
 // 10 um at the corners against the 123 um top settlement. Plain rollers (u_y = 0 on the base) therefore
 // do NOT give the closed form (see RollersAloneDoNotGiveTheClosedForm). Holding the base nodes at the
 // exact u_y trace, free in x (sigma_xy = 0 there, as rollers) and pinned in x at x = xc where u_x = 0,
-// makes the closed form exact, and along x = xc it is the CASES.md formula itself.
+// makes the closed form exact, and along x = xc it is the docs/cases.md formula itself.
 struct ColumnErrors {
   double stress_yy;  // max over elements of |sigma_yy - exact| at the centroid, Pa
   double u_y;        // max over nodes of |u_y - exact|, m
@@ -121,7 +121,7 @@ double column_uy(double x, double y, bool with_bulge) {
 
 // Solves the 20 m column with `cells` x `cells` squares; the base held at the exact trace if
 // `exact_base`, else on plain rollers. Errors are against the matching closed form (with the bulge
-// term if exact_base; the x-independent CASES.md formula if not).
+// term if exact_base; the x-independent docs/cases.md formula if not).
 ColumnErrors solve_column(int cells, MeshPattern pattern, bool exact_base, StaticSolution* out = nullptr,
                           TriMesh* mesh_out = nullptr) {
   const TriMesh mesh = rectangle_mesh(0, 0, kH, kH, cells, cells, pattern);
@@ -191,7 +191,7 @@ TEST(StaticElastic, RollersAloneDoNotGiveTheClosedForm) {
 
 // Reference: the linear system itself. residual_rel is what the solver reports; CHOLMOD's backward
 // error is ~1e-16 times the condition number (~1e3 here), so 1e-10 is a loose bound that still
-// catches a bad solve. Independently of K, the explicit code's nodal force (METHOD.md 5, P13-P14:
+// catches a bad solve. Independently of K, the explicit code's nodal force (docs/method.md 5, P13-P14:
 // F_p = -sigma . sum of n L / 2 over the two edges at p, plus the lumped weight rho g S / 3) must
 // vanish at every free dof: the static field is an equilibrium state of the explicit solver.
 TEST(StaticElastic, ResidualIsTinyAndExplicitForcesBalance) {

@@ -1,4 +1,4 @@
-// The stable time step (METHOD.md 11) and the guards that stop an unstable run.
+// The stable time step (docs/method.md 11) and the guards that stop an unstable run.
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
@@ -89,7 +89,7 @@ TEST(TimeStep, FastElementEigenvalueMatchesReferenceAndStaysAbove) {
 
 // The estimate is the element eigenvalue bound: it must never exceed the true critical step,
 // and it should not be far below it. Measured ratios true/estimate: regular 1.07, alternating
-// 1.24, cross 1.17 (the README quotes them).
+// 1.24, cross 1.17 (docs/validation.md quotes them).
 TEST(TimeStep, EstimateIsSafeAndCloseToTheTrueCriticalStep) {
   for (MeshPattern p : {MeshPattern::regular, MeshPattern::alternating, MeshPattern::cross}) {
     BlockSolver b = plate(p);

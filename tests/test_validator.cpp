@@ -1,5 +1,5 @@
 // The exact element-system check (validator.hpp) on hand-built element systems: the paper's 3-,
-// 4- and 5-clusters (METHOD.md 4), a wrong N, an incomplete fan, inverted and degenerate
+// 4- and 5-clusters (docs/method.md 4), a wrong N, an incomplete fan, inverted and degenerate
 // elements, holes, and the comparison with CGAL's regular triangulation on lattices.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Viscous (Lysmer-Kuhlemeyer) boundaries on particles (METHOD.md 10, particle_dashpots.hpp): a
+// Viscous (Lysmer-Kuhlemeyer) boundaries on particles (docs/method.md 10, particle_dashpots.hpp): a
 // pulse leaves through them, and a fixed or free end keeps it, for contrast.
 #include <gtest/gtest.h>
 

@@ -17,7 +17,7 @@ namespace cdem {
 
 namespace {
 
-// Element update (METHOD.md 5) over one block's elements: trial stress, plastic correction,
+// Element update (docs/method.md 5) over one block's elements: trial stress, plastic correction,
 // nodal forces into the per-element buffer. Returns {plastic work, number of inverted elements}.
 template <MaterialModel M>
 std::array<double, 2> update_element_range(int begin, int end, const std::array<int, 3>* tri, const double* x,
@@ -99,7 +99,7 @@ void BlockSolver::finalize() {
   plastic_strain.assign(ne, 0.0);
   region.assign(ne, YieldRegion::elastic);
   elem_force.assign(ne, {});
-  // Lumped mass rho S / 3 per element corner (METHOD.md 9).
+  // Lumped mass rho S / 3 per element corner (docs/method.md 9).
   std::fill(mass.begin(), mass.end(), 0.0);
   for (const Block& b : blocks_)
     for (int e = b.elem_begin; e < b.elem_end; ++e) {

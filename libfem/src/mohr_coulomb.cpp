@@ -1,6 +1,6 @@
-// Mohr-Coulomb + tension cutoff return mapping (METHOD.md 6). See mohr_coulomb.hpp for the model.
+// Mohr-Coulomb + tension cutoff return mapping (docs/method.md 6). See mohr_coulomb.hpp for the model.
 //
-// METHOD.md 6 names three pitfalls; how each is avoided here:
+// docs/method.md 6 names three pitfalls; how each is avoided here:
 //  - round-off choosing the return sector: no sector formula. The trial is sorted, and candidate active
 //    sets are tried in a fixed order; a set is accepted only if its multipliers are non-negative and its
 //    result satisfies all nine planes. Near a sector boundary either neighbouring set passes only when
@@ -106,7 +106,7 @@ YieldRegion return_plastic(double s[3], const Material& m, double dep[3], double
   };
 
   // D m_a with D = (K - 2G/3) 1 1^T + 2G I; the planes are linear and D constant, so the trial yield
-  // values and A_ba = n_b . D m_a fix every candidate's multipliers (METHOD.md 6).
+  // values and A_ba = n_b . D m_a fix every candidate's multipliers (docs/method.md 6).
   const double lame = m.K - 2 * m.G / 3;
   double Dm[6][3], ftr[6], Afull[6][6];
   for (int a = 0; a < 6; ++a) {

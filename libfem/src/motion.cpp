@@ -28,7 +28,7 @@ MotionSums integrate_points(const PointArrays& p, double t, double dt, double al
         f[c] = p.f_int[i] + p.f_ext[i] + p.f_con[i];
         switch (p.dofs->kind[i]) {
           case DofKind::free:
-            // Local (non-viscous) damping F_d = -alpha |F| sign(v) (METHOD.md 1).
+            // Local (non-viscous) damping F_d = -alpha |F| sign(v) (docs/method.md 1).
             if (alpha > 0 && vo[c] != 0) fd[c] = -alpha * std::abs(f[c]) * (vo[c] > 0 ? 1.0 : -1.0);
             vn[c] = vo[c] + dt * (f[c] + fd[c]) / m;
             break;
@@ -40,7 +40,7 @@ MotionSums integrate_points(const PointArrays& p, double t, double dt, double al
             break;
         }
       }
-      // Viscous boundary (METHOD.md 10): traction -rho c_p v_n normal, -rho c_s v_s tangential, as
+      // Viscous boundary (docs/method.md 10): traction -rho c_p v_n normal, -rho c_s v_s tangential, as
       // a 2x2 dashpot matrix C. It is integrated implicitly (trapezoidal): the force is -C times the
       // mid-step velocity, so (m/dt + C/2) v_new = (m/dt - C/2) v_old + F on the free components.
       // An explicit dashpot would lower the stable step below the elements' (the wave bar with a

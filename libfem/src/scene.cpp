@@ -17,7 +17,7 @@ Material parse_material(Params& p, const std::string& name) {
   const std::string model = p.choice("model", "elastic", {"elastic", "mohr_coulomb", "water", "jwl"});
   m.rho = p.number("rho", Range::positive());
   if (model == "jwl") {
-    // METHOD.md 7 (P25); rho is the explosive's initial density rho0. K and G stay 0: the
+    // docs/method.md 7 (P25); rho is the explosive's initial density rho0. K and G stay 0: the
     // products' stiffness is their current sound speed (jwl.hpp).
     m.model = MaterialModel::jwl;
     JwlParams& j = m.jwl;

@@ -22,7 +22,7 @@ using SpMat = Eigen::SparseMatrix<double>;  // column-major, int indices: what c
 
 // The strain-displacement matrix of a constant-strain triangle, strain = (exx, eyy, gamma_xy) = B u_e
 // with u_e = (ux0, uy0, ux1, uy1, ux2, uy2). dN_i/dx = (y_j - y_k) / 2S, dN_i/dy = (x_k - x_j) / 2S
-// for (i, j, k) cyclic: the same gradient as the edge-normal (Gauss) form of METHOD.md 5, P6.
+// for (i, j, k) cyclic: the same gradient as the edge-normal (Gauss) form of docs/method.md 5, P6.
 Mat36 strain_displacement(const TriMesh& mesh, int e, double* area) {
   const auto& t = mesh.tri[e];
   const double two_s = twice_signed_area(mesh, e);
@@ -182,7 +182,7 @@ StaticSolution solve_static_elastic(const TriMesh& mesh, double E, double nu, do
 
   // 3. Assemble K_ff and f_f = f - K_fp u_p, element by element.
   // Plane-strain D on (exx, eyy, gamma_xy): sigma_ij = 2G eps_ij + lambda theta delta_ij,
-  // lambda = K - 2G/3 (METHOD.md 5, P8). With gamma_xy = 2 eps_xy the shear entry is G.
+  // lambda = K - 2G/3 (docs/method.md 5, P8). With gamma_xy = 2 eps_xy the shear entry is G.
   const double G = shear_modulus(E, nu), lambda = bulk_modulus(E, nu) - 2 * G / 3;
   Eigen::Matrix3d D;
   D << lambda + 2 * G, lambda, 0,  //
@@ -202,7 +202,7 @@ StaticSolution solve_static_elastic(const TriMesh& mesh, double E, double nu, do
     for (int r = 0; r < 6; ++r) {
       const int er = eq[gdof[r]];
       if (er < 0) continue;
-      // Body force lumped a third per corner (consistent with the lumped mass rho S / 3, METHOD.md 9).
+      // Body force lumped a third per corner (consistent with the lumped mass rho S / 3, docs/method.md 9).
       f(er) += rho * gravity[r % 2] * S / 3;
       for (int c = 0; c < 6; ++c) {
         const int ec = eq[gdof[c]];

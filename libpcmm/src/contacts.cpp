@@ -1,4 +1,4 @@
-// Contacts between particles (METHOD.md 2): bin-grid candidate lists, the exact touching test on
+// Contacts between particles (docs/method.md 2): bin-grid candidate lists, the exact touching test on
 // them, and the counter-clockwise, 30-degree-pruned contact lists.
 //
 // Every per-particle result depends only on that particle's inputs, and each OpenMP loop writes

@@ -1,4 +1,4 @@
-// Particle arrangements of CASES.md: regular and cross lattices, a dense random packing, and
+// Particle arrangements of docs/cases.md: regular and cross lattices, a dense random packing, and
 // particles read from a CSV file.
 //
 // The random packing (random_packing) is built in three phases, all in one rectangle R:

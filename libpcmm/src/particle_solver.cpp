@@ -64,7 +64,7 @@ void ParticleSolver::add_viscous(const std::vector<int>& particles) {
 }
 
 void ParticleSolver::update_topology(const StepInfo&) {
-  // The stages of the topology update (METHOD.md 1, steps 1-4), each where its state lives.
+  // The stages of the topology update (docs/method.md 1, steps 1-4), each where its state lives.
   // 0. A charge's gas work of the last step, before its elements can die (charge.hpp).
   if (charge_) charge_->debit(groups_.tri, p);
   // 1. The tiles' clocks advance by the last motion, on the halos it took place under; then the

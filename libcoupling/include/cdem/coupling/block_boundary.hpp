@@ -2,7 +2,7 @@
 // The boundary of a block as the coupling sees it: its boundary edges, each oriented as in its
 // counter-clockwise triangle (so the outward normal is (dy, -dx) / L, as project_on_edge takes
 // it), chained to the edges before and after it around the boundary; and its boundary vertices
-// with their tributary lengths (the contact area of a vertex, METHOD.md 8).
+// with their tributary lengths (the contact area of a vertex, docs/method.md 8).
 #include <array>
 #include <vector>
 

@@ -1,9 +1,9 @@
 #pragma once
-// The parameters of one contact relation (METHOD.md 8): the spring stiffnesses K_n and K_s, the
+// The parameters of one contact relation (docs/method.md 8): the spring stiffnesses K_n and K_s, the
 // strength C, T and phi of P22, and the contact-area rule; with the defaults the method leaves
 // open, derived from the softer material.
 //
-// Default stiffness (METHOD.md 8, Open). A contact spring stands for the material between the
+// Default stiffness (docs/method.md 8, Open). A contact spring stands for the material between the
 // touching point and the edge: a strip of the softer material of width A (the contact area, per
 // unit thickness a length) compressed over a length l, whose stiffness is M_soft A / l, with
 // M = K + 4G/3 the constrained (P-wave) modulus of 1D compression (for water, G = 0, M = K). For a

@@ -1,5 +1,5 @@
 #pragma once
-// The broad phase of point-edge contact (DESIGN.md "Candidate lists"): a bin grid over the edges
+// The broad phase of point-edge contact (docs/design.md "Candidate lists"): a bin grid over the edges
 // gives each point the edges within its reach plus a skin, as compressed rows; the rows are
 // rebuilt only when some point or some edge node has moved more than half the skin since the last
 // build (LAMMPS's rule: a pair that was farther than reach + skin apart cannot have closed the

@@ -1,5 +1,5 @@
 #pragma once
-// Point-edge contact geometry of METHOD.md 8 (P17, P18): whether a point touches an edge, and the
+// Point-edge contact geometry of docs/method.md 8 (P17, P18): whether a point touches an edge, and the
 // weights that split the contact force between the edge's two nodes. The springs, their history
 // and the strength law arrive with the coupling issue.
 namespace cdem::coupling {

@@ -1,5 +1,5 @@
 #pragma once
-// A set of point-edge contacts (METHOD.md 8, P17-P24) between points (PCMM particles of radius R,
+// A set of point-edge contacts (docs/method.md 8, P17-P24) between points (PCMM particles of radius R,
 // or block boundary vertices, R = 0) and edges (block boundary edges, or rigid walls and gates),
 // all through one contact law. It is a Solver: phase 1 finds the contacts (broad phase over the
 // edges through a bin grid with a skin, then the exact test), phase 4 updates their springs and

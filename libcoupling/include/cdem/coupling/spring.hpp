@@ -1,5 +1,5 @@
 #pragma once
-// The incremental contact spring of METHOD.md 8 (P21, P22), shared by every point-edge pair:
+// The incremental contact spring of docs/method.md 8 (P21, P22), shared by every point-edge pair:
 // particle-edge, block vertex-edge, and particle or vertex against a rigid wall. Forces are in the
 // edge's local frame: F_n along the edge's outward normal, positive in compression; F_s along the
 // edge's tangent (from node i to node j).

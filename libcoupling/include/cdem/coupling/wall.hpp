@@ -1,5 +1,5 @@
 #pragma once
-// A rigid wall (METHOD.md 10): a fixed line segment that points touch through the same spring as
+// A rigid wall (docs/method.md 10): a fixed line segment that points touch through the same spring as
 // a block edge. Walls of a container are given counter-clockwise around the material: the
 // material lies on the left of from -> to. A gate is a wall removed at a given time.
 #include <limits>

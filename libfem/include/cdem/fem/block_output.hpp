@@ -1,5 +1,5 @@
 #pragma once
-// One VTK frame of the block solver (DESIGN.md output conventions).
+// One VTK frame of the block solver (docs/design.md output conventions).
 // Point data: displacement, velocity, sxx, syy, sxy, szz, mean_stress, plastic_strain.
 // Cell data: sxx, syy, sxy, szz, mean_stress, plastic_strain, yield (the YieldRegion code,
 // 0 elastic, 1 shear, 2 tension, 3 shear edge, 4 corner, 5 apex).

@@ -1,6 +1,6 @@
 #pragma once
 // Two ways to step a block solver other than one step per scheduler step, each a Solver wrapper
-// that the scheduler takes in place of the BlockSolver (DESIGN.md "What a scene doesn't need is
+// that the scheduler takes in place of the BlockSolver (docs/design.md "What a scene doesn't need is
 // not run"). Both exist for a stiff block among soft particles, like the steel blade of case D,
 // whose own stable step is about 100 x smaller than the soil's.
 //

@@ -1,7 +1,7 @@
 #pragma once
-// The explicit block solver of CDEM (METHOD.md 9): deformable blocks meshed with constant-strain
-// triangles, lumped nodal masses, the boundary conditions of METHOD.md 10 and the central
-// difference update of METHOD.md 1. All state is in flat arrays (structure of arrays).
+// The explicit block solver of CDEM (docs/method.md 9): deformable blocks meshed with constant-strain
+// triangles, lumped nodal masses, the boundary conditions of docs/method.md 10 and the central
+// difference update of docs/method.md 1. All state is in flat arrays (structure of arrays).
 #include <array>
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Boundary conditions of METHOD.md section 10 that are functions of time.
+// Boundary conditions of docs/method.md section 10 that are functions of time.
 #include <string>
 #include <vector>
 

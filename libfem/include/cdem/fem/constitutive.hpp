@@ -1,12 +1,12 @@
 #pragma once
 // The plastic correction P12 for each material model, chosen at compile time so that an elastic
-// material takes no return at all (DESIGN.md "What a scene doesn't need is not run").
+// material takes no return at all (docs/design.md "What a scene doesn't need is not run").
 #include "cdem/fem/material.hpp"
 #include "cdem/fem/mohr_coulomb.hpp"
 
 namespace cdem {
 
-// Water-like material (METHOD.md 7): G = 0 keeps the stress isotropic; the mean stress may not
+// Water-like material (docs/method.md 7): G = 0 keeps the stress isotropic; the mean stress may not
 // exceed the tensile strength T (0 by default: water takes no tension).
 inline YieldRegion water_return(Stress& s, const Material& m) {
   const double p = (s.xx + s.yy + s.zz) / 3.0;
@@ -41,7 +41,7 @@ inline double strain_energy_density(const Stress& s, const Material& m) {
 }
 
 // Plastic work density of one return: the returned stress times the plastic strain increment
-// C^-1 (trial - returned). Non-negative for a return onto the yield surface (METHOD.md 6), so the
+// C^-1 (trial - returned). Non-negative for a return onto the yield surface (docs/method.md 6), so the
 // ledger's plastic dissipation is measured, not inferred from the balance.
 inline double plastic_work_density(const Stress& trial, const Stress& s, const Material& m) {
   const Stress d{trial.xx - s.xx, trial.yy - s.yy, trial.xy - s.xy, trial.zz - s.zz};

@@ -1,5 +1,5 @@
 #pragma once
-// The constant-strain triangle in incremental (rate) form, METHOD.md section 5. One kernel serves
+// The constant-strain triangle in incremental (rate) form, docs/method.md section 5. One kernel serves
 // block elements (libfem) and PCMM elements (libpcmm): the caller supplies the old stress (an
 // element's own for blocks, the mean of its three particles' for PCMM, P11) and the force scale
 // (1 for blocks, 1/N for PCMM, P14).
@@ -66,7 +66,7 @@ inline CstGradients cst_gradients(const double x[6]) {
 }
 
 // Trial stress: old stress rotated objectively, plus the elastic increment. Returns the gradients.
-// The Jaumann spin (an Open point of METHOD.md 5) is integrated as the Hughes-Winget rotation
+// The Jaumann spin (an Open point of docs/method.md 5) is integrated as the Hughes-Winget rotation
 // R = (1 - W/2)^-1 (1 + W/2): exactly orthogonal, so a rigid rotation keeps the principal stresses
 // to round-off, and it costs no trigonometric call.
 inline CstGradients cst_trial(const double x[6], const double v[6], const Stress& old, const Material& m,
@@ -112,7 +112,7 @@ inline void cst_forces(const CstGradients& g, double scale, CstResult& r) {
   }
 }
 
-// Largest eigenvalue omega^2 of M^-1 K for one element with lumped masses rho*S/3 (METHOD.md 11).
+// Largest eigenvalue omega^2 of M^-1 K for one element with lumped masses rho*S/3 (docs/method.md 11).
 // By the element eigenvalue theorem the mesh's highest frequency is at most the largest element's,
 // so dt = 2/omega is a stable step. omega^2 = (3/rho) * lambda_max(B^T D B), and the nonzero
 // eigenvalues of B^T D B are those of the 3x3 matrix D^(1/2) B B^T D^(1/2).

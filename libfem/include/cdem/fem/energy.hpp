@@ -1,5 +1,5 @@
 #pragma once
-// The energy ledger (DESIGN.md "Numbers we hold ourselves to").
+// The energy ledger (docs/design.md "Numbers we hold ourselves to").
 //
 // Works are accumulated each step as F(n) . (v(n-1/2) + v(n+1/2))/2 * dt, the pairing under which
 // the central difference scheme changes kinetic energy by exactly that work. Strain energy is

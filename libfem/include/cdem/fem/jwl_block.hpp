@@ -1,5 +1,5 @@
 #pragma once
-// A block made of explosive (METHOD.md 7, P25; issue 5): the JWL products on a constant-strain
+// A block made of explosive (docs/method.md 7, P25; issue 5): the JWL products on a constant-strain
 // triangle mesh, detonated by the programmed burn (jwl.hpp).
 //
 // FEM elements never die, so the state lives on the elements: each element e holds its reference

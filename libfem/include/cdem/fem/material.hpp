@@ -1,5 +1,5 @@
 #pragma once
-// Materials shared by block elements and PCMM elements (METHOD.md sections 5-7).
+// Materials shared by block elements and PCMM elements (docs/method.md sections 5-7).
 // Stress is positive in tension; plane strain, so sigma_zz is tracked.
 #include <cstdint>
 #include <string>
@@ -13,9 +13,9 @@ struct Stress {
 
 enum class MaterialModel : std::uint8_t {
   elastic,       // linear isotropic (K, G)
-  mohr_coulomb,  // elastic-perfectly plastic, Mohr-Coulomb shear with a tension cutoff (METHOD.md 6)
+  mohr_coulomb,  // elastic-perfectly plastic, Mohr-Coulomb shear with a tension cutoff (docs/method.md 6)
   water,         // G = 0, bulk modulus K, no tension beyond T (default 0)
-  jwl,           // detonation products, JWL equation of state with a programmed burn (METHOD.md 7, P25)
+  jwl,           // detonation products, JWL equation of state with a programmed burn (docs/method.md 7, P25)
 };
 
 // The JWL equation of state (P25) and the detonation that starts it (jwl.hpp). Pressures in Pa,
@@ -26,7 +26,7 @@ struct JwlParams {
   double D = 0;   // detonation speed of the programmed burn
 };
 
-// Plastic state of an element after its return (METHOD.md 6).
+// Plastic state of an element after its return (docs/method.md 6).
 enum class YieldRegion : std::uint8_t {
   elastic = 0,    // trial stress admissible
   shear = 1,      // one Mohr-Coulomb plane
@@ -53,7 +53,7 @@ struct Material {
 
   double E() const { return 9 * K * G / (3 * K + G); }
   double nu() const { return (3 * K - 2 * G) / (2 * (3 * K + G)); }
-  // P-wave speed sqrt((K + 4G/3)/rho), METHOD.md 11.
+  // P-wave speed sqrt((K + 4G/3)/rho), docs/method.md 11.
   double p_wave_speed() const;
   double s_wave_speed() const;
   void finalize();

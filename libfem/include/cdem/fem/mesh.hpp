@@ -1,6 +1,6 @@
 #pragma once
 // A block's triangle mesh: nodes as one interleaved coordinate array, elements as
-// counter-clockwise index triples (METHOD.md 9).
+// counter-clockwise index triples (docs/method.md 9).
 #include <array>
 #include <string>
 #include <vector>

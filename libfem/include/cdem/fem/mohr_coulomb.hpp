@@ -1,6 +1,6 @@
 #pragma once
 // Mohr-Coulomb shear yield with a tension cutoff, perfectly plastic, return mapping in principal
-// stresses (METHOD.md 6). Stress is positive in tension.
+// stresses (docs/method.md 6). Stress is positive in tension.
 //
 // Nine linear planes in principal space:
 //   shear    f_ij = (s_i - s_j) + (s_i + s_j) sin(phi) - 2 C cos(phi),  i != j, flow potential with psi;

@@ -2,7 +2,7 @@
 // Monitors of a block run: point probes that follow the material point where they start, node
 // sets (the sum of their reaction forces rx, ry and their mean displacement ux, uy), and a
 // vertical line profile. Columns of monitors.csv are `t`,
-// then `<monitor>.<quantity>` (DESIGN.md output conventions).
+// then `<monitor>.<quantity>` (docs/design.md output conventions).
 #include <array>
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// The central difference update of METHOD.md 1, shared by every set of points that moves: block
+// The central difference update of docs/method.md 1, shared by every set of points that moves: block
 // nodes and particles. v(n+1/2) = v(n-1/2) + dt F(n) / m, x(n+1) = x(n) + dt v(n+1/2), with each
 // degree of freedom free, fixed or driven by a velocity function, local damping, and viscous
 // (Lysmer-Kuhlemeyer) dashpots integrated implicitly.
@@ -16,14 +16,14 @@ namespace cdem {
 enum class DofKind : std::uint8_t { free = 0, fixed = 1, velocity = 2 };
 
 // A point on a viscous (Lysmer-Kuhlemeyer) boundary: its outward unit normal and its share of the
-// boundary length (METHOD.md 10).
+// boundary length (docs/method.md 10).
 struct Dashpot {
   int node;
   double nx, ny, length;
   double rho_cp, rho_cs;  // impedances of the material
 };
 
-// How each degree of freedom of a set of points is driven (METHOD.md 10): free, fixed, or by a
+// How each degree of freedom of a set of points is driven (docs/method.md 10): free, fixed, or by a
 // velocity function of time. Shared by block nodes and particles.
 struct PointDofs {
   std::vector<DofKind> kind;               // 2 per point

@@ -1,5 +1,5 @@
 #pragma once
-// The output arrays every frame shares, block or particle (DESIGN.md output conventions).
+// The output arrays every frame shares, block or particle (docs/design.md output conventions).
 #include <vector>
 
 #include "cdem/fem/material.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // Deterministic parallel loops. Work is cut into chunks of a fixed size that does not depend on
 // the thread count, each chunk is summed in order, and the chunk sums are added in order, so a
-// reduction gives the same bits on 1 and 2 threads (DESIGN.md "Threads").
+// reduction gives the same bits on 1 and 2 threads (docs/design.md "Threads").
 #include <array>
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// A scene file (DESIGN.md "Scene files and executables"): materials, blocks with their meshes,
+// A scene file (docs/design.md "Scene files and executables"): materials, blocks with their meshes,
 // boundary conditions, gravity, damping, time control, monitors and output, read once through
 // Params so that every key is declared with its default and range in one place (scene.cpp).
 #include <map>
@@ -75,7 +75,7 @@ struct PackingSpec {
   std::string file;               // file: CSV x,y,r
 };
 
-// A PCMM model of a body (CASES.md: PCMM regular, cross, random): when a run's --model names it,
+// A PCMM model of a body (docs/cases.md: PCMM regular, cross, random): when a run's --model names it,
 // the body's block is replaced by this particle set, and the boundaries, monitors and references
 // that name the body apply to the particles.
 struct ParticleModelSpec {
@@ -91,7 +91,7 @@ struct ParticleModelSpec {
   double overlap_onset = 0;
 };
 
-// A rigid wall of the scene (METHOD.md 10): a segment with the material on the left of from -> to
+// A rigid wall of the scene (docs/method.md 10): a segment with the material on the left of from -> to
 // (a container's walls listed counter-clockwise around it); a gate is removed at removed_at.
 struct WallSpec {
   std::string name;
@@ -99,7 +99,7 @@ struct WallSpec {
   double removed_at = 1e300;  // s
 };
 
-// A contact relation (METHOD.md 8), built by the coupling layer: the points (particle sets, or
+// A contact relation (docs/method.md 8), built by the coupling layer: the points (particle sets, or
 // blocks' boundary vertices) against the edges (blocks' boundary edges, or walls). A point never
 // touches its own body. Zero stiffness, skin or depth mean the defaults of libcoupling's
 // contact_law.hpp: K_n = M and K_s = G of the softer material of the bodies named.
@@ -112,7 +112,7 @@ struct ContactSpec {
   double depth = 0, skin = 0;  // m; 0: defaults
 };
 
-// An explosive charge in a particle model (METHOD.md 7, CASES.md E): the particles of body `body`
+// An explosive charge in a particle model (docs/method.md 7, docs/cases.md E): the particles of body `body`
 // whose centre lies in a disc (or a box) carry the JWL material, detonated by a programmed burn
 // from `detonation` at the material's D, starting at `time`. The burn fraction of a particle rises
 // from 0 to 1 over `burn_cells` particle diameters behind the front.

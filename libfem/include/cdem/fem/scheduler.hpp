@@ -1,5 +1,5 @@
 #pragma once
-// The shared scheduler (DESIGN.md "One step, one scheduler"). It owns time. Each step runs the
+// The shared scheduler (docs/design.md "One step, one scheduler"). It owns time. Each step runs the
 // phases in this fixed order, one virtual call per solver per phase:
 //   1. update topology   2. clear forces   3. internal forces   4. contact forces
 //   5. boundary and damping forces   6. integrate   7. observers (monitors, ledger, output)

@@ -1,6 +1,6 @@
 #pragma once
 // The interface through which each solver (blocks, particles, a contact set) takes part in the
-// shared step (DESIGN.md "One step, one scheduler"). The scheduler makes one virtual call per
+// shared step (docs/design.md "One step, one scheduler"). The scheduler makes one virtual call per
 // solver per phase; the loops inside are free functions over flat arrays.
 #include <limits>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 // A linear elastic static solve on a block mesh: the fine-mesh reference that the explicit
-// solvers' gravity-column case is compared against (CASES.md case A, METHOD.md 5 and 9).
+// solvers' gravity-column case is compared against (docs/cases.md case A, docs/method.md 5 and 9).
 // It uses the same constant-strain triangle as the explicit kernel, so the only difference
 // between the two is how equilibrium is reached (a direct sparse Cholesky here, damped
 // time stepping there).
@@ -21,9 +21,9 @@ struct StaticSolution {
 
 // Plane-strain static solve with constant-strain triangles.
 // - K is assembled sparse from B (shape-function gradients) and D (plane strain, lambda = K - 2G/3,
-//   2G on the deviatoric part), the same element as the explicit code (METHOD.md 5).
+//   2G on the deviatoric part), the same element as the explicit code (docs/method.md 5).
 // - The body force rho * gravity is lumped as rho * g * S / 3 on each element corner, matching the
-//   lumped mass rho S / 3 of METHOD.md 9, so the explicit run settles to this discrete solution.
+//   lumped mass rho S / 3 of docs/method.md 9, so the explicit run settles to this discrete solution.
 // - A dof with fixed[2 * node + c] != 0 is held at 0. It is eliminated from the system, not
 //   penalised, so the residual is that of the reduced system.
 // - Solved with CHOLMOD (supernodal LL^T) through Eigen's CholmodSupport.

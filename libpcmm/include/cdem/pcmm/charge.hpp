@@ -1,8 +1,8 @@
 #pragma once
-// An explosive charge inside a particle set (METHOD.md 7, P25; CASES.md E): the particles of a
+// An explosive charge inside a particle set (docs/method.md 7, P25; docs/cases.md E): the particles of a
 // region carry the JWL material, detonated by a programmed burn.
 //
-// Where the state lives: on the charge's particles, like every other PCMM field (METHOD.md 1).
+// Where the state lives: on the charge's particles, like every other PCMM field (docs/method.md 1).
 // The element set changes every step (elements die when contacts break, and are born), so state
 // on elements would be lost with them; a particle lives for the whole run. Each charge particle p
 // holds:
@@ -42,7 +42,7 @@
 // elements' only, and its rock strain energy is that stress over its rock volume m_p/rho - rho0
 // V0_p / rho.
 //
-// The programmed burn (METHOD.md 7, Open): the front leaves the detonation point at time t0 and
+// The programmed burn (docs/method.md 7, Open): the front leaves the detonation point at time t0 and
 // runs at the material's D, reaching particle p at t_p = t0 + |x0_p - x_d| / D; its burn
 // fraction then rises linearly from 0 to 1 over the time the front takes to cross `burn_cells`
 // particle diameters, and never falls.
@@ -94,7 +94,7 @@ class Charge {
   // the second half, and each group's work W_g debited from its particles' energy.
   void debit(const std::vector<Triangle>& tri, const ParticleSet& p);
 
-  // omega^2 of explosive triangle t at positions xe for the stable step (METHOD.md 11): the element
+  // omega^2 of explosive triangle t at positions xe for the stable step (docs/method.md 11): the element
   // eigenvalue of a bulk material with the products' current sound speed at the triangle's own
   // relative volume (jwl_sound_speed_sq, taken at F = 1, an upper bound).
   double omega_max_sq(int g, const int t[3], const double xe[6]) const;

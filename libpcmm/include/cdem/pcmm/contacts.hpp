@@ -1,5 +1,5 @@
 #pragma once
-// Contacts between particles (METHOD.md 2): a static bin grid builds compressed-row candidate
+// Contacts between particles (docs/method.md 2): a static bin grid builds compressed-row candidate
 // lists at cutoff + skin, rebuilt only when a particle has moved more than half the skin since
 // the last build; every step the exact test d_ij < R_i + R_j + delta is applied to the
 // candidates, and each particle's contact list is sorted counter-clockwise by position angle with

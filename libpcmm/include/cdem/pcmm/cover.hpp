@@ -1,5 +1,5 @@
 #pragma once
-// The superposition weight of each element (METHOD.md 4): the factor 1/N_e by which its mass share
+// The superposition weight of each element (docs/method.md 4): the factor 1/N_e by which its mass share
 // (P5) and its corner forces (P14) are divided. The cover of a point is the sum of the weights of
 // the elements that hold it; it should be 1 everywhere, so that the superposed system has the
 // body's mass and stiffness once.

@@ -1,5 +1,5 @@
 #pragma once
-// The PCMM element system (METHOD.md 3 and 4): triangles made from particle contacts, stored in
+// The PCMM element system (docs/method.md 3 and 4): triangles made from particle contacts, stored in
 // their host particle's list, deleted when they fail a condition and created from the contact
 // lists, with the superposition count N of each.
 #include <array>
@@ -34,7 +34,7 @@ inline std::array<int, 3> canonical_triangle(const std::array<int, 3>& k) {
 }
 
 // Host a's counter-clockwise neighbours n_i, n_i+1 may span a triangle only when the
-// counter-clockwise gap from n_i to n_i+1 seen from a is below 180 degrees (METHOD.md 3,
+// counter-clockwise gap from n_i to n_i+1 seen from a is below 180 degrees (docs/method.md 3,
 // "Subtlety"): a gap of 180 or more has nothing on that side. The test is CGAL's exact
 // orientation predicate (filtered: exact arithmetic only when the floating-point sign is in doubt),
 // so collinear points give a gap of exactly 180, never less.
@@ -47,7 +47,7 @@ class ElementSystem {
  public:
   using Key = std::array<int, 3>;  // host, b, c (counter-clockwise)
 
-  // One step of METHOD.md 1 (3) and (4): deletes the elements that fail P1-P3, then creates the
+  // One step of docs/method.md 1 (3) and (4): deletes the elements that fail P1-P3, then creates the
   // candidates of the hosts' contact lists that pass them and are new. With `full` every host is
   // examined and every N recomputed; otherwise only the hosts whose contact list changed since
   // the last update, and the candidate gaps that failed last time (their geometry may have
@@ -73,7 +73,7 @@ class ElementSystem {
   const std::vector<Key>& previous_keys() const { return previous_is_keys_ ? keys_ : previous_; }
   // For each element, its index in previous_keys() (-1: made in that update).
   const std::vector<int>& previous_index() const { return was_; }
-  // N of each element (METHOD.md 4, Open): the size of the largest clique of mutually touching
+  // N of each element (docs/method.md 4, Open): the size of the largest clique of mutually touching
   // particles that holds the element, from the touching relation of the last update.
   const std::vector<int>& n() const { return n_; }
   // The copies of one triangle (the same three particles, stored by different hosts: (a, b, c),

@@ -1,5 +1,5 @@
 #pragma once
-// The force groups of the PCMM element system (METHOD.md 4, 5): the copies of one triangle
+// The force groups of the PCMM element system (docs/method.md 4, 5): the copies of one triangle
 // (ElementSystem::leaders) that hold the same stress bits compute the same update to the last
 // bit, so each group is computed once and counts its copies (mult).
 //

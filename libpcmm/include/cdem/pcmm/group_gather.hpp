@@ -65,7 +65,7 @@ struct GroupResults {
 
 // What each particle takes from its groups (P14-P16): the forces (already divided by N), and its
 // stress and strain as the means over its elements. A particle with no element keeps its stress if
-// it has contacts, and is stress-free if it has none (METHOD.md 5, Open).
+// it has contacts, and is stress-free if it has none (docs/method.md 5, Open).
 struct GatherTargets {
   double* force = nullptr;                      // 2 per particle, overwritten
   Stress* stress = nullptr;                     // P16

@@ -1,5 +1,5 @@
 #pragma once
-// The element update of a run of force groups (METHOD.md 5, P6-P14), kCstLanes groups at a time:
+// The element update of a run of force groups (docs/method.md 5, P6-P14), kCstLanes groups at a time:
 // corners gathered into lanes, the shared constant-strain-triangle kernel run lane by lane in
 // the compiler's vector loops, the plastic return (P12) where the trial leaves the elastic
 // domain, and the corner forces, stresses and increments stored in a ring of GroupResults for

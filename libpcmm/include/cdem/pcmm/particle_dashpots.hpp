@@ -1,5 +1,5 @@
 #pragma once
-// Viscous (Lysmer-Kuhlemeyer) non-reflecting boundaries on particles (METHOD.md 10): traction
+// Viscous (Lysmer-Kuhlemeyer) non-reflecting boundaries on particles (docs/method.md 10): traction
 // -rho c_p v_n normal and -rho c_s v_s tangential, applied on each boundary particle with its share
 // of the boundary length, integrated implicitly by the shared motion update (motion.hpp).
 //

@@ -1,7 +1,7 @@
 #pragma once
-// Overlap springs between the particles of one set (METHOD.md 2, Open; README "Water").
+// Overlap springs between the particles of one set (docs/method.md 2, Open).
 //
-// Why: PCMM resists motion only through its elements, and with G = 0 (the water of CASES.md F)
+// Why: PCMM resists motion only through its elements, and with G = 0 (the water of docs/cases.md F)
 // an element resists only a change of area. Two particles can then close on each other at no
 // cost while the third corner moves out; once their edge is shorter than P3 allows, the element
 // is deleted and nothing at all keeps them apart. Measured on a water column at rest in a closed

@@ -1,5 +1,5 @@
 #pragma once
-// The PCMM particle solver (METHOD.md 1-5): particles carry every field; each step the contact
+// The PCMM particle solver (docs/method.md 1-5): particles carry every field; each step the contact
 // lists are refreshed, elements are deleted and created from them, and the elements' deformation
 // forces (the same constant-strain-triangle kernel and materials as the blocks, divided by N)
 // are gathered onto the particles, which then move by the shared central difference update.
@@ -69,7 +69,7 @@ class ParticleSolver final : public Solver {
   const OverlapSprings& overlap_springs() const { return overlap_; }
   // Makes these particles' part of the set's outer edge a viscous boundary (particle_dashpots.hpp).
   void add_viscous(const std::vector<int>& particles);
-  // Builds the first contacts and elements and lumps the masses from them (METHOD.md 4, P5):
+  // Builds the first contacts and elements and lumps the masses from them (docs/method.md 4, P5):
   // m_p = sum over the elements holding p of rho S_e / (3 N_e); a particle in no element gets
   // rho pi R^2. Masses never change afterwards.
   void finalize();

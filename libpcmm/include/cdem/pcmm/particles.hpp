@@ -1,5 +1,5 @@
 #pragma once
-// Particle sets of PCMM (METHOD.md 1-2): every field lives on particles, one contiguous array per
+// Particle sets of PCMM (docs/method.md 1-2): every field lives on particles, one contiguous array per
 // field (structure of arrays).
 #include <array>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// An exact check of a PCMM element system (METHOD.md 3 and 4, the Open points on N and the cover),
+// An exact check of a PCMM element system (docs/method.md 3 and 4, the Open points on N and the cover),
 // computed with CGAL: orientation of every element, the coverage identity sum_e S_e / N_e = area of
 // the element system, the cover sum_e 1/N_e at every point of the element system, and a comparison
 // of the elements with the regular (weighted Delaunay) triangulation of the particles. It is a
@@ -19,7 +19,7 @@ struct ValidationReport {
   int inverted = 0, degenerate = 0;
 
   // sum over elements of S_e / N_e, with S_e the unsigned triangle area: the element system's area
-  // as the solver's masses and forces count it (METHOD.md 4, P5).
+  // as the solver's masses and forces count it (docs/method.md 4, P5).
   double weighted_area = 0;
   // The area of the union of all element triangles (the region the element system really covers),
   // from the arrangement of all element edges: the total area of its faces with cover > 0.
