@@ -32,7 +32,6 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <unistd.h>
 
 #include "cdem/coupling/contact_law.hpp"
 #include "cdem/coupling/point_edge_contacts.hpp"
@@ -225,7 +224,7 @@ int main(int argc, char** argv) {
 
     // 3. The geostatic state: gravity with local damping to equilibrium (docs/cases.md D).
     fs::create_directories(opt.out);
-    const bool progress = isatty(STDERR_FILENO) && !std::getenv("CI");
+    const RunControl::Progress progress = progress_mode();
     const auto wall0 = std::chrono::steady_clock::now();
     RunControl geo = scene.time;
     geo.t_end = opt.quick ? cut.geo_quick_t_max : cut.geo_t_max;
@@ -303,7 +302,9 @@ int main(int argc, char** argv) {
     resolved["cutting"]["substeps"] = cut.substeps;
     resolved["cutting"]["density_scale"] = cut.density_scale;
     resolved["run"] = {{"t_end", t_end}, {"quick", opt.quick}, {"threads", set_threads(0)}};
-    std::cout << "scene " << opt.scene << " (resolved):\n" << resolved.dump(2) << "\n";
+    std::cout << "scene '" << scene.name << "' (" << opt.scene << "): " << soil->size() << " soil particles, blade "
+              << blade.num_nodes() << " nodes, " << blade.num_elements() << " elements (" << cut.mode
+              << "); t_end " << t_end << " s; the resolved scene is in " << opt.out << "/scene_resolved.json\n";
     std::ofstream(opt.out + "/scene_resolved.json") << resolved.dump(2) << "\n";
 
     // 6. Monitors (nearest particles, as ParticleMonitors does) and frames.

@@ -69,8 +69,15 @@ def snapshots(png, run, frames):
     with open(os.path.join(run, "scene_resolved.json")) as f:
         walls = json.load(f).get("walls", [])
     x_max = max([max(w["from"][0], w["to"][0]) for w in walls] or [3.3])
-    fig, axes = plt.subplots(len(frames), 1, figsize=(10, 2.6 * len(frames)), squeeze=False)
-    for ax, k in zip(axes[:, 0], frames):
+    y_max = 1.45
+    # A tank about as wide as it is high takes two frames a row; a long one, one.
+    cols = 2 if x_max / y_max < 2 and len(frames) > 1 else 1
+    rows = (len(frames) + cols - 1) // cols
+    width = 10 if cols == 1 else 11
+    fig, axes = plt.subplots(rows, cols, figsize=(width, width / cols * y_max / x_max * 1.1 * rows), squeeze=False)
+    for ax in axes.flat[len(frames):]:
+        ax.set_visible(False)
+    for ax, k in zip(axes.flat, frames):
         t, name = steps[k]
         pts, arr, _ = read_vtu(os.path.join(run, name))
         discs = [Circle((x, y), r) for (x, y, _), r in zip(pts, arr["radius"])]
@@ -85,7 +92,7 @@ def snapshots(png, run, frames):
                                               edgecolor="k", linewidths=0.3))
         ax.set_aspect("equal")
         ax.set_xlim(0, x_max)
-        ax.set_ylim(0, 1.45)
+        ax.set_ylim(0, y_max)
         ax.set_title(f"t = {float(t):.3f} s", fontsize=9)
         fig.colorbar(pc, ax=ax, label="pressure (kPa)", shrink=0.8)
     fig.tight_layout()

@@ -1,7 +1,6 @@
 #include "case.hpp"
 
 #include <sys/resource.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -221,12 +220,17 @@ void CaseRun::run() {
   nlohmann::json resolved = scene_.resolved;
   resolved["run"] = {{"case", opt_.name}, {"model", opt_.model}, {"level", opt_.level}, {"quick", opt_.quick},
                      {"t_end", t_end_}, {"threads", set_threads(0)}};
-  std::cout << "scene " << scene_.file << " (resolved, defaults included):\n" << resolved.dump(2) << "\n";
   std::ofstream(opt_.out + "/scene_resolved.json") << resolved.dump(2) << "\n";
+  long n_particles = particles_ ? particles_->size() : 0;
+  for (const auto& p : sets_) n_particles += p->size();
+  std::cout << "scene '" << scene_.name << "' (" << scene_.file << "): " << n_particles << " particles, "
+            << blocks_.num_nodes() << " block nodes, " << blocks_.num_elements() << " block elements, " << contacts_.size()
+            << " contact relations; t_end " << t_end_ << " s, " << set_threads(0)
+            << " threads; the resolved scene is in " << opt_.out << "/scene_resolved.json\n";
 
   RunControl rc = scene_.time;
   rc.t_end = t_end_;
-  rc.progress = isatty(STDERR_FILENO) && !std::getenv("CI");
+  rc.progress = progress_mode();
 
   // One series per body kind: the blocks, the particle model, and each particle set.
   struct Series {

@@ -3,11 +3,18 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <unistd.h>
 #include <sstream>
 
 #include "cdem/fem/errors.hpp"
 
 namespace cdem {
+
+RunControl::Progress progress_mode() {
+  if (std::getenv("CI")) return RunControl::Progress::none;
+  return isatty(STDERR_FILENO) ? RunControl::Progress::line : RunControl::Progress::log;
+}
 
 DtEstimate Scheduler::stable_dt(RunResult& r) const {
   DtEstimate best;
@@ -53,6 +60,7 @@ RunResult Scheduler::run(const RunControl& c) {
   double dt = dt0;
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_print = wall0;
+  double next_log = 0.05;  // the next fraction of t_end a log's progress line is due at
   StepInfo s;
   while (s.t < c.t_end * (1 - 1e-12) && (c.max_steps < 0 || s.step < c.max_steps)) {
     s.dt = std::min(dt, c.t_end - s.t);
@@ -113,18 +121,22 @@ RunResult Scheduler::run(const RunControl& c) {
         throw InstabilityError(os.str());
       }
     }
-    if (c.progress) {
+    if (c.progress != RunControl::Progress::none) {
       const auto now = std::chrono::steady_clock::now();
-      if (now - last_print > std::chrono::seconds(1)) {
+      const bool line = c.progress == RunControl::Progress::line;
+      const bool due = line ? now - last_print > std::chrono::seconds(1) : s.t >= next_log * c.t_end;
+      if (due) {
         last_print = now;
         const double wall = std::chrono::duration<double>(now - wall0).count();
         const double eta = wall * (c.t_end - s.t) / std::max(s.t, 1e-300);
-        std::fprintf(stderr, "\r  step %ld  t = %.4g s  (%.0f steps/s, %.0f s to go)   ", s.step, s.t,
-                     s.step / wall, eta);
+        std::fprintf(stderr, "%s  t = %.4g s (%3.0f%%)  step %ld  dt %.3g s  %.0f steps/s  %.0f s to go%s",
+                     line ? "\r" : "", s.t, 100 * s.t / c.t_end, s.step, dt, s.step / std::max(wall, 1e-300), eta,
+                     line ? "   " : "\n");
+        while (next_log * c.t_end <= s.t) next_log += 0.05;
       }
     }
   }
-  if (c.progress) std::fprintf(stderr, "\n");
+  if (c.progress == RunControl::Progress::line) std::fprintf(stderr, "\n");
   return r;
 }
 

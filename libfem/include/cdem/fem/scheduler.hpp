@@ -32,7 +32,9 @@ struct RunControl {
   // the run goes on making energy, silently. The balance catches that; sound runs stay below 1e-3.
   double energy_guard = 0.05;
   int energy_every = 100;
-  bool progress = false;           // print progress to stderr
+  // Progress on stderr: none; one updating line (for a terminal) with t, steps, dt, steps/s and
+  // the time left; or a line at every 5% of t_end (for a log). progress_mode() picks one.
+  enum class Progress { none, line, log } progress = Progress::none;
 };
 
 struct RunResult {
@@ -46,6 +48,10 @@ struct RunResult {
   double equilibrium_ratio = 0;  // last measured (0 if never checked)
   bool reached_equilibrium = false;
 };
+
+// The progress a run shows: an updating line on a terminal, a line every 5% in a log, nothing in
+// CI (the CI environment variable set).
+RunControl::Progress progress_mode();
 
 class Scheduler {
  public:
