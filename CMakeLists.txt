@@ -12,7 +12,12 @@ add_compile_options(-Wall -Wextra)
 # sqrt need not set errno (nothing reads it), so loops that take square roots can be vectorized.
 # The results do not change.
 add_compile_options(-fno-math-errno)
-option(CDEM_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+# Off by default: a binary's results then do not depend on the CPU it was built on (fused
+# multiply-adds and vector widths change the last bits). Benchmarks turn it on
+# (docs/performance.md).
+option(CDEM_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
+option(CDEM_BUILD_TESTS "Build the tests" ON)
+option(CDEM_BUILD_APPS "Build the case executables" ON)
 if(CDEM_NATIVE)
   add_compile_options($<$<CONFIG:Release>:-march=native>)
 endif()
@@ -23,8 +28,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy)
 find_package(CGAL REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark QUIET)
+if(CDEM_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  find_package(benchmark QUIET)
+endif()
 # SuiteSparse 5 ships no CMake package on Debian 12: find CHOLMOD directly.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
@@ -32,13 +39,36 @@ add_library(SuiteSparse::CHOLMOD UNKNOWN IMPORTED)
 set_target_properties(SuiteSparse::CHOLMOD PROPERTIES IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
                       INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}")
 
+include(GNUInstallDirs)
 add_subdirectory(libfem)
 add_subdirectory(libpcmm)
 add_subdirectory(libcoupling)
-add_subdirectory(apps)
+if(CDEM_BUILD_APPS OR CDEM_BUILD_TESTS)  # the tests run the case executables
+  add_subdirectory(apps)
+endif()
+if(CDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()
 
-enable_testing()
-add_subdirectory(tests)
-if(benchmark_FOUND)
-  add_subdirectory(bench)
+# Installation: the headers, the three libraries and a package config with the targets cdem::fem,
+# cdem::pcmm and cdem::coupling (examples/consumer uses them); the executables with the scenes,
+# scripts and meshes they read, in <prefix>/share/cdem.
+include(CMakePackageConfigHelpers)
+install(TARGETS cdem_fem cdem_pcmm cdem_coupling EXPORT cdemTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(lib libfem libpcmm libcoupling)
+  install(DIRECTORY ${lib}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
+install(EXPORT cdemTargets NAMESPACE cdem:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cdem)
+configure_package_config_file(cmake/cdemConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/cdemConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cdem)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cdemConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cdemConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/cdemConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cdem)
+if(CDEM_BUILD_APPS)
+  install(DIRECTORY scenes scripts meshes DESTINATION ${CMAKE_INSTALL_DATADIR}/cdem USE_SOURCE_PERMISSIONS)
 endif()

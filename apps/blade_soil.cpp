@@ -416,8 +416,8 @@ int main(int argc, char** argv) {
               << " s, limited by " << r.dt_limited_by << "); energy balance error " << l.balance_error << "\n"
               << "  values = " << sum["values"].dump() << "\n";
     if (opt.plot) {
-      const std::string cmd = "/usr/bin/python3 '" + source_dir() + "/scripts/plot_blade_soil.py' '" + opt.out + "'";
-      if (fs::exists(source_dir() + "/scripts/plot_blade_soil.py") && std::system(cmd.c_str()) != 0)
+      const std::string cmd = "/usr/bin/python3 '" + data_dir() + "/scripts/plot_blade_soil.py' '" + opt.out + "'";
+      if (fs::exists(data_dir() + "/scripts/plot_blade_soil.py") && std::system(cmd.c_str()) != 0)
         std::cerr << "warning: the plot failed (" << cmd << ")\n";
     }
     std::cout << "output in " << fs::absolute(opt.out).string() << "\n";

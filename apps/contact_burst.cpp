@@ -32,8 +32,8 @@ int main(int argc, char** argv) {
     // 1. Options: case E exists as a particle model only; --quick runs the coarse scene.
     CaseOptions opt = parse_case_options("contact_burst", argc, argv);
     if (opt.model == "fem") opt.model = "regular";
-    if (opt.quick && opt.scene == source_dir() + "/scenes/contact_burst.json")
-      opt.scene = source_dir() + "/scenes/contact_burst_quick.json";
+    if (opt.quick && opt.scene == data_dir() + "/scenes/contact_burst.json")
+      opt.scene = data_dir() + "/scenes/contact_burst_quick.json";
     CaseRun run(opt);
     run.run();
 
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
 
     // 5. The paper's figures 22-24 with its values marked (scripts/plot_contact_burst.py).
     if (opt.plot) {
-      const std::string cmd = "/usr/bin/python3 '" + source_dir() + "/scripts/plot_contact_burst.py' '" + opt.out + "'";
+      const std::string cmd = "/usr/bin/python3 '" + data_dir() + "/scripts/plot_contact_burst.py' '" + opt.out + "'";
       if (std::filesystem::exists("/usr/bin/python3") && std::system(cmd.c_str()) != 0)
         std::cerr << "warning: the plot failed (" << cmd << ")\n";
     }

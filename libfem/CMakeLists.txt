@@ -3,7 +3,9 @@
 file(GLOB CDEM_FEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(cdem_fem ${CDEM_FEM_SOURCES})
 add_library(cdem::fem ALIAS cdem_fem)
-target_include_directories(cdem_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(cdem_fem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(cdem_fem PROPERTIES EXPORT_NAME fem)
 target_link_libraries(cdem_fem
   PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE Eigen3::Eigen SuiteSparse::CHOLMOD ${VTK_LIBRARIES})

@@ -8,3 +8,5 @@ cd "$(dirname "$0")/.."
 # tests' time). Results do not depend on it.
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+# The installed package, used from a project of its own (examples/consumer).
+./scripts/test-install.sh

@@ -23,7 +23,19 @@ namespace fs = std::filesystem;
 
 namespace cdem {
 
-std::string source_dir() { return CDEM_SOURCE_DIR; }
+std::string data_dir() {
+  if (const char* d = std::getenv("CDEM_DATA_DIR"); d && *d) return d;
+  auto holds = [](const fs::path& p) { return fs::is_directory(p / "scenes") && fs::is_directory(p / "scripts"); };
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec)
+    for (fs::path p = exe.parent_path(); !p.empty(); p = p.parent_path()) {
+      if (holds(p)) return p.string();
+      if (holds(p / "share" / "cdem")) return (p / "share" / "cdem").string();
+      if (p == p.root_path()) break;
+    }
+  return ".";
+}
 
 CaseOptions parse_case_options(const std::string& name, int argc, char** argv, const std::string& default_scene,
                                const std::string& own_options) {
@@ -31,7 +43,7 @@ CaseOptions parse_case_options(const std::string& name, int argc, char** argv, c
   o.name = name;
   o.out = "out/" + name;
   const std::string scene_name = default_scene.empty() ? name : default_scene;
-  o.scene = source_dir() + "/scenes/" + scene_name + ".json";
+  o.scene = data_dir() + "/scenes/" + scene_name + ".json";
   auto need = [&](int& i) -> std::string {
     if (i + 1 >= argc) throw InputError(std::string("option ") + argv[i] + " needs a value");
     return argv[++i];
@@ -365,7 +377,7 @@ void CaseRun::finish() {
     for (auto it = summary_[k].begin(); it != summary_[k].end(); ++it)
       std::cout << "  " << k << "." << it.key() << " = " << it.value() << "\n";
   if (opt_.plot) {
-    const std::string script = source_dir() + "/scripts/plot_case.py";
+    const std::string script = data_dir() + "/scripts/plot_case.py";
     if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
       const std::string cmd = "/usr/bin/python3 '" + script + "' " + opt_.name + " '" + opt_.out + "'";
       if (std::system(cmd.c_str()) != 0) std::cerr << "warning: the plot failed (" << cmd << ")\n";

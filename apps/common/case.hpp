@@ -35,8 +35,11 @@ struct CaseOptions {
 CaseOptions parse_case_options(const std::string& name, int argc, char** argv, const std::string& default_scene = "",
                                const std::string& own_options = "");
 
-// The folder of the source tree's scenes/ and scripts/, found next to the executable's build tree.
-std::string source_dir();
+// Where the project's scenes/ and scripts/ are: $CDEM_DATA_DIR if set; else the first of the
+// executable's folder and its parents (a build tree, build/apps/) that holds both, or
+// <prefix>/share/cdem beside an installed bin/; else the current folder. Nothing is compiled in,
+// so a build or an installation can be moved.
+std::string data_dir();
 
 class CaseRun {
  public:
