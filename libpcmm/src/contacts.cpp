@@ -61,10 +61,6 @@ void prefix_sum(std::vector<int>& start, const char* who) {
 }
 
 // A particle as the bin grid stores it: in cell order, so a row of three cells is one contiguous run.
-struct Binned {
-  double x, y, r;
-  int id;
-};
 
 // A touching neighbour while its host's contact list is built.
 struct Nbr {
@@ -257,13 +253,11 @@ void CandidateList::build(const std::vector<double>& x, const std::vector<double
   const int nx = static_cast<int>(w * inv) + 1, ny = static_cast<int>(h * inv) + 1, ncell = nx * ny;
 
   // Counting sort into cells: cell_start[c] .. cell_start[c+1] are cell c's particles, in
-  // increasing index (the scatter runs serially in i). Scratch is kept per calling thread and
-  // reused across builds.
-  static thread_local std::vector<int> cell_of_tl, cell_start_tl;
-  static thread_local std::vector<Binned> binned_tl;
-  std::vector<int>& cell_of = cell_of_tl;
-  std::vector<int>& cell_start = cell_start_tl;
-  std::vector<Binned>& binned = binned_tl;
+  // increasing index (the scatter runs serially in i). The scratch is the list's, reused across
+  // builds.
+  std::vector<int>& cell_of = cell_of_;
+  std::vector<int>& cell_start = cell_start_;
+  std::vector<Binned>& binned = binned_;
   cell_of.resize(n);
   cell_start.assign(ncell + 1, 0);
   binned.resize(n);
@@ -298,12 +292,11 @@ void CandidateList::build(const std::vector<double>& x, const std::vector<double
   };
 
   // One search per particle: each fixed chunk of particles writes its rows, sorted, into its own
-  // buffer (kept per calling thread and reused), then the buffers are copied in chunk order into
-  // the compressed rows.
-  static thread_local std::vector<std::vector<int>> rows_tl;
+  // buffer (the list's, reused), then the buffers are copied in chunk order into the compressed
+  // rows.
   const int nch = cdem::num_chunks(n);
-  if (rows_tl.size() < static_cast<std::size_t>(nch)) rows_tl.resize(nch);
-  std::vector<int>* rows = rows_tl.data();
+  if (rows_.size() < static_cast<std::size_t>(nch)) rows_.resize(nch);
+  std::vector<int>* rows = rows_.data();
   int* count = start_.data() + 1;
 #pragma omp parallel for schedule(static)
   for (int ch = 0; ch < nch; ++ch) {
@@ -502,24 +495,23 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   double* m_slack = margins ? margins->slack.data() : nullptr;
   unsigned char* m_wait = margins ? margins->wait.data() : nullptr;
   // Which hosts were within their margin (only with margins: the full path evaluates every host).
-  static thread_local std::vector<char> skipped_tl;
-  if (margins) skipped_tl.assign(n, 0);
-  char* skipped = skipped_tl.data();
+  if (margins) changes.skipped.assign(n, 0);
+  char* skipped = changes.skipped.data();
   const int* cs = cand.start().data();
   const int* ci = cand.index().data();
   const double* xp = x.data();
   const double* rp = r.data();
   // Rows are written into fixed slots (touching: the candidate row's own slots; contacts: 12 per
-  // particle, kMaxKept), kept per calling thread and reused, compared with the last rows, and
-  // compacted only if some row changed. Only raw pointers enter the parallel region: naming a
-  // thread_local there would reach each worker's own copy.
-  static thread_local std::vector<int> tslots_tl, cslots_tl, tcount_tl, ccount_tl;
+  // particle, kMaxKept), the changes' scratch reused across calls, compared with the last rows,
+  // and compacted only if some row changed.
   const std::size_t nc = cand.index().size();
-  if (tslots_tl.size() < nc) tslots_tl.resize(nc);
-  if (cslots_tl.size() < static_cast<std::size_t>(n) * kMaxKept) cslots_tl.resize(static_cast<std::size_t>(n) * kMaxKept);
-  tcount_tl.resize(n);
-  ccount_tl.resize(n);
-  int *tslots = tslots_tl.data(), *cslots = cslots_tl.data(), *tcount = tcount_tl.data(), *ccount = ccount_tl.data();
+  if (changes.touching_slots.size() < nc) changes.touching_slots.resize(nc);
+  if (changes.contact_slots.size() < static_cast<std::size_t>(n) * kMaxKept)
+    changes.contact_slots.resize(static_cast<std::size_t>(n) * kMaxKept);
+  changes.touching_count.resize(n);
+  changes.contact_count.resize(n);
+  int *tslots = changes.touching_slots.data(), *cslots = changes.contact_slots.data();
+  int *tcount = changes.touching_count.data(), *ccount = changes.contact_count.data();
   changes.touching.resize(n);
   changes.contacts.resize(n);
   char *tch = changes.touching.data(), *cch = changes.contacts.data();
@@ -559,8 +551,8 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
     double* t_slack = margins->tile_slack_min.data();
 #pragma omp parallel reduction(|| : any_t, any_c) reduction(+ : evaluated)
     {
-      // Each worker's neighbour buffer, grown to the longest row it has seen and then reused.
-      static thread_local std::vector<Nbr> buf;
+      // Each worker's neighbour buffer, grown to the longest row it meets.
+      std::vector<Nbr> buf(32);
 #pragma omp for schedule(dynamic, 1)
       for (int t = 0; t < nt; ++t) {
         const int k0 = travel->tile_start(t), k1 = travel->tile_start(t + 1);
@@ -587,7 +579,7 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   } else {
 #pragma omp parallel reduction(|| : any_t, any_c) reduction(+ : evaluated)
     {
-      static thread_local std::vector<Nbr> buf;
+      std::vector<Nbr> buf(32);
 #pragma omp for schedule(static)
       for (int i = 0; i < n; ++i) {
         ++evaluated;

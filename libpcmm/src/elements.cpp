@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iterator>
 #include <numbers>
+#include <omp.h>
 
 #include "cdem/fem/cst_kernel.hpp"
 #include "cdem/fem/parallel.hpp"
@@ -213,7 +214,8 @@ namespace {
 // more (or a row too long for the masks) clique_size decides.
 class HostCliques {
  public:
-  explicit HostCliques(int particles) : place_(place_tl) {
+  // `place`: a thread's own scratch, -1 everywhere between uses.
+  HostCliques(int particles, std::vector<int>& place) : place_(place) {
     if (place_.size() < static_cast<std::size_t>(particles)) place_.resize(particles, -1);
   }
   ~HostCliques() {
@@ -249,14 +251,12 @@ class HostCliques {
     return mask_[i] = m;
   }
   static constexpr int kMax = 64;
-  static thread_local std::vector<int> place_tl;  // kept -1 between uses
   std::vector<int>& place_;  // per particle: its place in the host's row, or -1
   int host_ = -1, m_ = 0;
   std::uint64_t have_ = 0;
   int row_[kMax];
   std::uint64_t mask_[kMax];
 };
-thread_local std::vector<int> HostCliques::place_tl;
 }  // namespace
 
 bool ElementSystem::update(const std::vector<double>& xs, const std::vector<double>& rs, const ContactLists& contacts,
@@ -552,9 +552,10 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   std::vector<int>& n_new = n_next_;
   n_new.resize(nk);
   const int nl_new = static_cast<int>(leader_list_.size());
+  if (static_cast<int>(clique_places_.size()) < omp_get_max_threads()) clique_places_.resize(omp_get_max_threads());
 #pragma omp parallel
   {
-    HostCliques cliques(np);  // the leaders come host by host (keys are sorted by host)
+    HostCliques cliques(np, clique_places_[omp_get_thread_num()]);  // leaders come host by host
 #pragma omp for schedule(static)
     for (int q = 0; q < nl_new; ++q) {
       const int e = leader_list_[q];

@@ -27,6 +27,15 @@ class CandidateList {
  private:
   std::vector<int> start_, index_;
   std::vector<double> x_at_build_;
+  // The build's scratch, reused: each particle's cell, the cells' starts, the particles in cell
+  // order, and each chunk of particles' rows.
+  struct Binned {
+    double x, y, r;
+    int id;
+  };
+  std::vector<int> cell_of_, cell_start_;
+  std::vector<Binned> binned_;
+  std::vector<std::vector<int>> rows_;
   double skin_ = 0;
   long builds_ = 0;
 };
@@ -56,6 +65,10 @@ struct ContactChanges {
   std::vector<char> touching, contacts;
   bool any_touching = true, any_contacts = true;
   long hosts_evaluated = 0;  // hosts whose rows were computed (the others were within their margin)
+  // update_contact_lists' scratch, reused across calls so that a step allocates nothing: which
+  // hosts kept their rows, and the rows in fixed slots with their lengths.
+  std::vector<char> skipped;
+  std::vector<int> touching_slots, contact_slots, touching_count, contact_count;
 };
 // Each host's displacement margin (travel.hpp): its tile's clock when its rows were last computed
 // and their slack. Its rows cannot change while no particle has moved by the least of

@@ -98,6 +98,7 @@ class ElementSystem {
   double margin_at_min_ = 0, margin_slack_min_ = -1;
   bool margins_whole_ = false;
   long margin_layout_ = -1;  // the tiles' layout the margins were taken on (travel.hpp)
+  std::vector<std::vector<int>> clique_places_;  // per thread: N's scratch, -1 between uses
   ContactLists last_contacts_, last_touching_;
   std::vector<Key> open_gaps_;  // candidate gaps that failed a condition last time, sorted
   // Scratch of update, kept so that a step allocates nothing: the deleted, created, open and
