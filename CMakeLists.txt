@@ -21,6 +21,15 @@ option(CDEM_BUILD_APPS "Build the case executables" ON)
 if(CDEM_NATIVE)
   add_compile_options($<$<CONFIG:Release>:-march=native>)
 endif()
+# AddressSanitizer with UndefinedBehaviorSanitizer (scripts/test-sanitizers.sh, docs/testing.md).
+# Any undefined-behaviour finding aborts, as an address finding does, so a test cannot pass over it.
+option(CDEM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(CDEM_SANITIZE)
+  set(CDEM_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
+      -fno-sanitize-recover=undefined)
+  add_compile_options(${CDEM_SANITIZE_FLAGS})
+  add_link_options(${CDEM_SANITIZE_FLAGS})
+endif()
 
 # Dependencies: Debian packages only (scripts/setup.sh installs them).
 find_package(OpenMP REQUIRED)
