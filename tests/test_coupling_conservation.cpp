@@ -144,7 +144,9 @@ TEST(CouplingConservation, VertexEdgeImpactConservesMomentum) {
     const Drift d = momentum_drift(s, &s.blocks, nullptr, 1500, &seen, phi, phi > 0 ? "vertex-edge, phi 30" : "vertex-edge, phi 0");
     EXPECT_LE(d.momentum, 1e-12) << "phi " << phi;
     EXPECT_LE(d.L_unexplained, 1e-12) << "phi " << phi;
-    if (phi == 0) EXPECT_LE(d.L, 1e-12);
+    if (phi == 0) {
+      EXPECT_LE(d.L, 1e-12);
+    }
     EXPECT_LE(d.L_friction, d.L_bound * (1 + 1e-9) + 1e-15) << "phi " << phi;  // + round-off at phi 0
     EXPECT_GT(seen, 5) << "the blocks did touch";  // a corner impact: a few steps, then it rolls off
   }
