@@ -7,20 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # GCC 12's own sanitizer runtimes (the compiler of the normal build, and its libgomp).
-packages=(build-essential cmake pkg-config libasan8 libubsan1
-          libeigen3-dev libsuitesparse-dev libcgal-dev libvtk9-dev nlohmann-json3-dev
-          libgtest-dev libgmock-dev)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "test-sanitizers: installing ${missing[*]}"
-  sudo=""
-  [ "$(id -u)" -ne 0 ] && sudo="sudo"
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" > /dev/null
-fi
+./scripts/install-packages.sh test-sanitizers build-essential cmake pkg-config libasan8 libubsan1 \
+  libeigen3-dev libsuitesparse-dev libcgal-dev libvtk9-dev nlohmann-json3-dev libgtest-dev libgmock-dev
 
 jobs=${CDEM_JOBS:-$(nproc)}
 mkdir -p build-asan
