@@ -219,11 +219,10 @@ double ParticleSolver::update_groups(double dt) {
   if (!memory) particle_stress_old_ = p.stress;
   const GroupKernel kernel{&groups_, p.x.data(), p.v.data(), &mat_, memory ? nullptr : particle_stress_old_.data(),
                            charge_.get()};
-  const GatherTargets targets{f_int.data(), p.stress.data(), p.strain.data(),
-                              M == MaterialModel::elastic ? nullptr : p.plastic_strain.data(), elem_count_.data(),
-                              touching_.start.data()};
+  const GatherTargets targets{f_int.data(),         p.stress.data(),    p.strain.data(), p.plastic_strain.data(),
+                              elem_count_.data(), touching_.start.data()};
   Stress* next = groups_.stress_next.data();
-  const double plastic = gather_tiles(gather_, targets, rings_, tile_plastic_, [&](int g0, int g1, GroupResults& ring, bool owner) {
+  const double plastic = gather_tiles<M != MaterialModel::elastic>(gather_, targets, rings_, tile_plastic_, [&](int g0, int g1, GroupResults& ring, bool owner) {
     return kernel.compute<M>(g0, g1, ring, owner, dt, next);
   });
   groups_.stress.swap(groups_.stress_next);

@@ -86,24 +86,31 @@ void Travel::advance(const std::vector<double>& x) {
     last_ = x;
     return;
   }
+  const int n = static_cast<int>(tile_of_.size());
   const double* a = x.data();
   double* b = last_.data();
-  // Each tile's largest displacement (squared, then rooted once); the positions are kept for the
-  // next call in the same pass. A NaN makes the clocks infinite: every later test is evaluated.
-#pragma omp parallel for schedule(static)
-  for (int t = 0; t < nt; ++t) {
-    double m2 = 0;
+  const int* tile = tile_of_.data();
+  // Each tile's largest displacement (squared, then rooted once): the particles in index order
+  // (contiguous), each thread's maxima per tile, then the threads' maxima (a max does not depend
+  // on the order). The positions are kept for the next call in the same pass. A NaN makes the
+  // clocks infinite: every later test is evaluated.
+  std::fill(moved_.begin(), moved_.end(), 0.0);
+#pragma omp parallel
+  {
+    std::vector<double> m2(nt, 0.0);
     bool bad = false;
-    for (int k = start_[t]; k < start_[t + 1]; ++k) {
-      const int i = order_[k];
+#pragma omp for schedule(static) nowait
+    for (int i = 0; i < n; ++i) {
       const double dx = a[2 * i] - b[2 * i], dy = a[2 * i + 1] - b[2 * i + 1], d2 = dx * dx + dy * dy;
       bad = bad || !(d2 == d2);
-      m2 = std::max(m2, d2);
+      m2[tile[i]] = std::max(m2[tile[i]], d2);
       b[2 * i] = a[2 * i], b[2 * i + 1] = a[2 * i + 1];
     }
-    // The square root rounds to nearest; one ulp up keeps the bound a bound.
-    moved_[t] = bad ? INFINITY : std::nextafter(std::sqrt(m2), INFINITY);
+#pragma omp critical(cdem_travel_advance)
+    for (int t = 0; t < nt; ++t) moved_[t] = bad ? INFINITY : std::max(moved_[t], m2[t]);
   }
+  // The square root rounds to nearest; one ulp up keeps the bound a bound.
+  for (int t = 0; t < nt; ++t) moved_[t] = std::nextafter(std::sqrt(moved_[t]), INFINITY);
   for (int t = 0; t < nt; ++t) {
     double m = 0;
     for (int q = halo_start_[t]; q < halo_start_[t + 1]; ++q) m = std::max(m, moved_[halo_[q]]);

@@ -70,7 +70,7 @@ struct GatherTargets {
   double* force = nullptr;                      // 2 per particle, overwritten
   Stress* stress = nullptr;                     // P16
   std::array<double, 3>* strain = nullptr;      // P15
-  double* plastic_strain = nullptr;             // null: not accumulated (elastic)
+  double* plastic_strain = nullptr;             // accumulated when the gather's Plastic is true
   const int* elements = nullptr;                // per particle: its elements (copies included)
   const int* touching_start = nullptr;          // per particle: its touching row (compressed)
 };
@@ -79,8 +79,9 @@ struct GatherTargets {
 // the groups [g0, g1) into the ring and returns their plastic work (owner: the tile's own groups,
 // which keep their results; otherwise groups owned before the thread's first tile that reach into
 // it, computed again to the same bits). Each thread takes a fixed run of tiles, so the sums are
-// the same on any number of threads; the tiles' plastic works are added in tile order.
-template <class Compute>
+// the same on any number of threads; the tiles' plastic works are added in tile order. An elastic
+// material (Plastic false) accumulates no plastic strain.
+template <bool Plastic, class Compute>
 double gather_tiles(const GroupGather& gg, const GatherTargets& t, std::vector<GroupResults>& rings,
                     std::vector<double>& tile_plastic, Compute&& compute) {
   const int np = static_cast<int>(gg.rank.size()), nb = gg.num_tiles();
@@ -113,7 +114,7 @@ double gather_tiles(const GroupGather& gg, const GatherTargets& t, std::vector<G
           const double inv = 1.0 / m;
           t.stress[i] = {sum[kStress] * inv, sum[kStress + 1] * inv, sum[kStress + 2] * inv, sum[kStress + 3] * inv};
           for (int k = 0; k < 3; ++k) t.strain[i][k] += sum[kStrain + k] * inv;
-          if (t.plastic_strain) t.plastic_strain[i] += sum[kPlastic] * inv;
+          if constexpr (Plastic) t.plastic_strain[i] += sum[kPlastic] * inv;
         } else if (t.touching_start[i + 1] == t.touching_start[i]) {
           t.stress[i] = Stress{};
         }
