@@ -59,18 +59,26 @@ void Travel::set_halos(const CandidateList& cand, const std::vector<double>& x, 
   const auto& index = cand.index();
   if (start.size() != tile_of_.size() + 1) throw std::logic_error("Travel::set_halos: candidate lists of another set");
   for (bool again = true; again;) {
+    // Each tile's halo on its own (in parallel, each with its own marks), then joined in tile order.
     const int nt = num_tiles();
-    std::vector<int> seen(nt, -1);
+    std::vector<std::vector<int>> halo(nt);
+#pragma omp parallel
+    {
+      std::vector<int> seen(nt, -1);
+#pragma omp for schedule(dynamic, 4)
+      for (int t = 0; t < nt; ++t) {
+        std::vector<int>& h = halo[t];
+        seen[t] = t, h.push_back(t);
+        for (int k = start_[t]; k < start_[t + 1]; ++k) {
+          const int i = order_[k];
+          for (int q = start[i]; q < start[i + 1]; ++q)
+            if (const int u = tile_of_[index[q]]; seen[u] != t) seen[u] = t, h.push_back(u);
+        }
+      }
+    }
     halo_.clear();
     for (int t = 0; t < nt; ++t) {
-      const std::size_t first = halo_.size();
-      seen[t] = t, halo_.push_back(t);
-      for (int k = start_[t]; k < start_[t + 1]; ++k) {
-        const int i = order_[k];
-        for (int q = start[i]; q < start[i + 1]; ++q)
-          if (const int u = tile_of_[index[q]]; seen[u] != t) seen[u] = t, halo_.push_back(u);
-      }
-      std::sort(halo_.begin() + static_cast<std::ptrdiff_t>(first), halo_.end());
+      halo_.insert(halo_.end(), halo[t].begin(), halo[t].end());
       halo_start_[t + 1] = static_cast<int>(halo_.size());
     }
     // The first halos of a layout set its measure; halos grown kRetile times that cut it again.
