@@ -461,29 +461,29 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
                           double delta, ContactLists& touching_lists, ContactLists& contacts, ContactChanges& changes,
                           ContactMargins* margins, const Travel* travel) {
   const int n = rows_of(cand, x, r, "update_contact_lists");
-  if (margins && !travel) throw std::logic_error("update_contact_lists: margins need the tiles' travel");
+  if (margins && !travel) throw std::logic_error("update_contact_lists: margins need the patches' travel");
   // The margins hold only for the lists they were taken with, on the same candidates and clocks.
   const bool have_lists = touching_lists.start.size() == static_cast<std::size_t>(n) + 1 &&
                           contacts.start.size() == static_cast<std::size_t>(n) + 1;
-  const int nt = travel ? travel->num_tiles() : 0;
+  const int nt = travel ? travel->num_patches() : 0;
   if (margins && (margins->candidate_build != cand.builds() || margins->layout != travel->layout() || !have_lists ||
                   margins->at.size() != static_cast<std::size_t>(n))) {
     margins->at.assign(n, 0.0);
     margins->slack.assign(n, -1.0);
     margins->wait.assign(n, 0);
-    margins->tile_at_min.assign(nt, 0.0);
-    margins->tile_slack_min.assign(nt, -1.0);
+    margins->patch_at_min.assign(nt, 0.0);
+    margins->patch_slack_min.assign(nt, -1.0);
     margins->candidate_build = cand.builds();
     margins->layout = travel->layout();
   }
-  // A tile is skipped whole when the least margin of its hosts holds from their earliest
+  // A patch is skipped whole when the least margin of its hosts holds from their earliest
   // evaluation: clock - at_i <= clock - at_min < slack_min <= slack_i (rounding is monotone).
-  // When every tile is, no row is evaluated and none changes.
+  // When every patch is, no row is evaluated and none changes.
   const double* clock = travel ? travel->clocks() : nullptr;
-  auto tile_within = [&](int t) { return within_slack(clock[t], margins->tile_at_min[t], margins->tile_slack_min[t]); };
+  auto patch_within = [&](int t) { return within_slack(clock[t], margins->patch_at_min[t], margins->patch_slack_min[t]); };
   if (margins) {
     bool all = true;
-    for (int t = 0; t < nt && all; ++t) all = tile_within(t);
+    for (int t = 0; t < nt && all; ++t) all = patch_within(t);
     if (all) {
       changes.touching.assign(n, 0), changes.contacts.assign(n, 0);
       changes.any_touching = changes.any_contacts = false;
@@ -518,7 +518,7 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   bool any_t = false, any_c = false;
   long evaluated = 0;
   // A host within its margin keeps its rows (counted); any other is evaluated, and its margin
-  // renewed on its tile's clock `now` (the tile advanced by `step` in the last motion).
+  // renewed on its patch's clock `now` (the patch advanced by `step` in the last motion).
   auto keep = [&](int i) {
     skipped[i] = 1, tch[i] = cch[i] = 0;
     tcount[i] = touching_lists.start[i + 1] - touching_lists.start[i];
@@ -547,16 +547,16 @@ void update_contact_lists(const CandidateList& cand, const std::vector<double>& 
   };
   if (margins) {
     const int* order = travel->order().data();
-    double* t_at = margins->tile_at_min.data();
-    double* t_slack = margins->tile_slack_min.data();
+    double* t_at = margins->patch_at_min.data();
+    double* t_slack = margins->patch_slack_min.data();
 #pragma omp parallel reduction(|| : any_t, any_c) reduction(+ : evaluated)
     {
       // Each worker's neighbour buffer, grown to the longest row it meets.
       std::vector<Nbr> buf(32);
 #pragma omp for schedule(dynamic, 1)
       for (int t = 0; t < nt; ++t) {
-        const int k0 = travel->tile_start(t), k1 = travel->tile_start(t + 1);
-        if (tile_within(t)) {
+        const int k0 = travel->patch_start(t), k1 = travel->patch_start(t + 1);
+        if (patch_within(t)) {
           for (int k = k0; k < k1; ++k) keep(order[k]);
           continue;
         }

@@ -361,17 +361,17 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   std::vector<char>& ok = ok_;
   ok.resize(ne);
   const bool margins = travel && !full;
-  // A margin is kept on the clock of its host's tile (travel.hpp), within one layout of the tiles.
+  // A margin is kept on the clock of its host's patch (travel.hpp), within one layout of the patches.
   if (margin_at_.size() != static_cast<std::size_t>(ne) || (travel && travel->layout() != margin_layout_)) {
     margin_at_.assign(ne, 0.0), margin_slack_.assign(ne, -1.0);
     margins_whole_ = false;
     if (travel) margin_layout_ = travel->layout();
   }
   const double* clock = travel ? travel->clocks() : nullptr;
-  const int* tile = travel ? travel->tiles() : nullptr;
-  double latest = 0;  // the latest clock of any tile
+  const int* patch = travel ? travel->patch_index() : nullptr;
+  double latest = 0;  // the latest clock of any patch
   if (travel)
-    for (int t = 0; t < travel->num_tiles(); ++t) latest = std::max(latest, clock[t]);
+    for (int t = 0; t < travel->num_patches(); ++t) latest = std::max(latest, clock[t]);
   double* m_at = margin_at_.data();
   double* m_slack = margin_slack_.data();
   bool all_ok = true;
@@ -393,7 +393,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
       int need[cdem::kChunk], nn = 0;
       for (int q = q0; q < q1; ++q) {
         const int e = leaders[q];
-        if (margins && within_slack(clock[tile[keys[e][0]]], m_at[e], m_slack[e])) ok[e] = 1;
+        if (margins && within_slack(clock[patch[keys[e][0]]], m_at[e], m_slack[e])) ok[e] = 1;
         else need[nn++] = e;
       }
       evaluated += nn;
@@ -401,7 +401,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
         const int e = need[i];
         ok[e] = h;
         all_ok = all_ok && h;
-        if (margins) m_slack[e] = h ? element_slack(x, r, keys[e], rules, w) : -1.0, m_at[e] = clock[tile[keys[e][0]]];
+        if (margins) m_slack[e] = h ? element_slack(x, r, keys[e], rules, w) : -1.0, m_at[e] = clock[patch[keys[e][0]]];
       });
       if (margins)
         for (int q = q0; q < q1; ++q)

@@ -33,7 +33,7 @@ void ParticleSolver::finalize() {
   const int n = size();
   for (auto* a : {&f_int, &f_ext, &f_con, &f_bnd, &reaction_f}) a->assign(2 * n, 0.0);
   gather_.set_order(p.x, p.radius);
-  travel_.set_tiles(p.x, p.radius);
+  travel_.set_patches(p.x, p.radius);
   update_topology(StepInfo{});
   // Masses from the initial element system (P5), never changed afterwards.
   std::fill(p.mass.begin(), p.mass.end(), 0.0);
@@ -67,7 +67,7 @@ void ParticleSolver::update_topology(const StepInfo&) {
   // The stages of the topology update (docs/method.md 1, steps 1-4), each where its state lives.
   // 0. A charge's gas work of the last step, before its elements can die (charge.hpp).
   if (charge_) charge_->debit(groups_.tri, p);
-  // 1. The tiles' clocks advance by the last motion, on the halos it took place under; then the
+  // 1. The patches' clocks advance by the last motion, on the halos it took place under; then the
   //    candidate pairs at cutoff + skin, rebuilt when a particle has moved half the skin, and the
   //    halos from them (travel.hpp).
   travel_.advance(p.x);
@@ -75,7 +75,7 @@ void ParticleSolver::update_topology(const StepInfo&) {
     cand_.build(p.x, p.radius, delta_, skin_);
     travel_.set_halos(cand_, p.x, p.radius);
   }
-  // 2. Touching and contact rows (P1, the 30-degree pruning), where a tile or a host left its
+  // 2. Touching and contact rows (P1, the 30-degree pruning), where a patch or a host left its
   //    margin.
   update_contact_lists(cand_, p.x, p.radius, delta_, touching_, contacts_, changes_, full_ ? nullptr : &contact_margins_,
                        &travel_);

@@ -70,7 +70,7 @@ struct ContactChanges {
   std::vector<char> skipped;
   std::vector<int> touching_slots, contact_slots, touching_count, contact_count;
 };
-// Each host's displacement margin (travel.hpp): its tile's clock when its rows were last computed
+// Each host's displacement margin (travel.hpp): its patch's clock when its rows were last computed
 // and their slack. Its rows cannot change while no particle has moved by the least of
 //  - half the gap between each candidate's distance and its touching cutoff r_i + r_j + delta;
 //  - the displacement that could change a decision of the 30-degree pruning: a gap crossing 30
@@ -88,24 +88,24 @@ struct ContactChanges {
 // rows it spares (it replays the pruning on true angles, with atan2). Such a host then goes
 // without a margin (slack -1: evaluated every step, which is always exact) for its next
 // kMarginWait evaluations, and tries again.
-// Per tile, the earliest evaluation and the least slack over its hosts: a tile within that least
+// Per patch, the earliest evaluation and the least slack over its hosts: a patch within that least
 // margin on its clock is skipped whole.
 inline constexpr int kMarginWait = 8;
 struct ContactMargins {
   std::vector<double> at, slack;
   std::vector<unsigned char> wait;  // per host: evaluations left without a margin
-  std::vector<double> tile_at_min, tile_slack_min;
+  std::vector<double> patch_at_min, patch_slack_min;
   long candidate_build = -1;  // the candidate list the margins were taken on
-  long layout = -1;           // the tiles' layout whose clocks they were taken on
+  long layout = -1;           // the patches' layout whose clocks they were taken on
 };
 // Refreshes both lists of every particle in one pass over its candidates (the rows are those of
 // build_touching_lists and build_contact_lists below), and reports which rows changed. Rows that
 // did not change are not rewritten: when none did, the lists are left exactly as they were, which
 // is what makes a step without contact changes cheap (the element system's exact skip reads the
-// flags instead of comparing rows). With `margins` (and the tiles' `travel`), a host still within
-// its margin is not evaluated (its rows are what evaluating them would give), nor is a tile whose
+// flags instead of comparing rows). With `margins` (and the patches' `travel`), a host still within
+// its margin is not evaluated (its rows are what evaluating them would give), nor is a patch whose
 // hosts all are, and the margins of the hosts evaluated are renewed; a new candidate list or a new
-// layout of the tiles renews them all.
+// layout of the patches renews them all.
 void update_contact_lists(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& r,
                           double delta, ContactLists& touching, ContactLists& contacts, ContactChanges& changes,
                           ContactMargins* margins = nullptr, const Travel* travel = nullptr);

@@ -97,7 +97,7 @@ class ElementSystem {
   // leader (since the last pass over them, no element failed and the set was not rebuilt).
   double margin_at_min_ = 0, margin_slack_min_ = -1;
   bool margins_whole_ = false;
-  long margin_layout_ = -1;  // the tiles' layout the margins were taken on (travel.hpp)
+  long margin_layout_ = -1;  // the patches' layout the margins were taken on (travel.hpp)
   std::vector<std::vector<int>> clique_places_;  // per thread: N's scratch, -1 between uses
   ContactLists last_contacts_, last_touching_;
   std::vector<Key> open_gaps_;  // candidate gaps that failed a condition last time, sorted

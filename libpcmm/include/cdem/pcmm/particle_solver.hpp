@@ -144,7 +144,7 @@ class ParticleSolver final : public Solver {
   CandidateList cand_;
   ContactLists contacts_, touching_;
   ContactChanges changes_;
-  Travel travel_;                   // the tiles and their clocks: how far particles can have moved (travel.hpp)
+  Travel travel_;                   // the patches and their clocks: how far particles can have moved (travel.hpp)
   ContactMargins contact_margins_;  // the skip path's only: the full path evaluates every test
   ElementSystem elems_;
   // The force computation works on groups: the copies of one triangle that hold the same

@@ -7,20 +7,20 @@
 // moved that far, the test need not be evaluated again (the answer, and every bit of what is
 // computed from it, is what evaluating it would give).
 //
-// Tiles. The bound on how far a test's particles have moved is the clock of the tile its host
-// belongs to. A tile is a square of the packing, kTileDiameters mean particle diameters wide (about
+// Patches. The bound on how far a test's particles have moved is the clock of the patch its host
+// belongs to. A patch is a square of the packing, kPatchDiameters mean particle diameters wide (about
 // 256 particles of a dense packing), cut from the positions of the moment; its halo is the set of
-// tiles that hold a candidate of one of its particles (contacts.hpp). Each step, each tile's clock
+// patches that hold a candidate of one of its particles (contacts.hpp). Each step, each patch's clock
 // advances by the largest displacement of any particle in its halo, so that for every particle p
-// that a test of a host in tile T reads (the host, and its candidates),
+// that a test of a host in patch T reads (the host, and its candidates),
 //   |x_p(now) - x_p(then)| <= clock_T(now) - clock_T(then)   (triangle inequality).
 // A test of an element reads its host and its two neighbours, which touch the host while the
-// element holds, so they are candidates of the host at every step of its margin. A tile whose
+// element holds, so they are candidates of the host at every step of its margin. A patch whose
 // particles are all still moves nothing on its clock: far from a flow, margins last.
-// A tile keeps its particles while they flow, so its halo grows as they spread; when the halos
-// have grown to kRetile times their size at the last cut, the tiles are cut again from the
-// positions of the moment. The clocks are only comparable within one layout of the tiles: when
-// the tiles are cut again (layout() changes), every margin taken before is dropped. The halos
+// A patch keeps its particles while they flow, so its halo grows as they spread; when the halos
+// have grown to kRecut times their size at the last cut, the patches are cut again from the
+// positions of the moment. The clocks are only comparable within one layout of the patches: when
+// the patches are cut again (layout() changes), every margin taken before is dropped. The halos
 // change with the candidate lists, and every contact margin is dropped with those already; the
 // elements' margins need not be (their neighbours are candidates under any list, as above).
 //
@@ -36,36 +36,36 @@ namespace cdem::pcmm {
 
 class CandidateList;
 
-inline constexpr double kTileDiameters = 16;
-inline constexpr double kRetile = 2;
+inline constexpr double kPatchDiameters = 16;
+inline constexpr double kRecut = 2;
 
 class Travel {
  public:
-  // Cuts the particles (positions x, 2 per particle, and radii) into tiles; every clock restarts
+  // Cuts the particles (positions x, 2 per particle, and radii) into patches; every clock restarts
   // at 0 in a new layout.
-  void set_tiles(const std::vector<double>& x, const std::vector<double>& radius);
-  // The halos from the candidate lists (after each build); cuts the tiles again first when the
-  // halos have grown kRetile times.
+  void set_patches(const std::vector<double>& x, const std::vector<double>& radius);
+  // The halos from the candidate lists (after each build); cuts the patches again first when the
+  // halos have grown kRecut times.
   void set_halos(const CandidateList& cand, const std::vector<double>& x, const std::vector<double>& radius);
-  // After a motion: advances every tile's clock by the largest displacement in its halo since
+  // After a motion: advances every patch's clock by the largest displacement in its halo since
   // the last call (the first call only records the positions).
   void advance(const std::vector<double>& x);
 
-  int num_tiles() const { return static_cast<int>(clock_.size()); }
-  int tile_of(int particle) const { return tile_of_[particle]; }
-  const int* tiles() const { return tile_of_.data(); }  // per particle: its tile
-  double clock(int tile) const { return clock_[tile]; }
+  int num_patches() const { return static_cast<int>(clock_.size()); }
+  int patch_of(int particle) const { return patch_of_[particle]; }
+  const int* patch_index() const { return patch_of_.data(); }  // per particle: its patch
+  double clock(int patch) const { return clock_[patch]; }
   const double* clocks() const { return clock_.data(); }
-  // How far the tile's clock advanced in the last step.
-  double step(int tile) const { return step_[tile]; }
-  // The particles of tile t: order()[tile_start(t) .. tile_start(t + 1)), in increasing index.
+  // How far the patch's clock advanced in the last step.
+  double step(int patch) const { return step_[patch]; }
+  // The particles of patch t: order()[patch_start(t) .. patch_start(t + 1)), in increasing index.
   const std::vector<int>& order() const { return order_; }
-  int tile_start(int t) const { return start_[t]; }
+  int patch_start(int t) const { return start_[t]; }
   long layout() const { return layout_; }
   long halo_size() const { return static_cast<long>(halo_.size()); }
 
  private:
-  std::vector<int> order_, start_, tile_of_, halo_start_, halo_;
+  std::vector<int> order_, start_, patch_of_, halo_start_, halo_;
   std::vector<double> clock_, step_, moved_, last_;
   long layout_ = 0, halo_at_layout_ = 0;
 };
