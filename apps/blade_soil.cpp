@@ -394,7 +394,7 @@ int main(int argc, char** argv) {
         {"quick", opt.quick}, {"threads", set_threads(0)}, {"blade_mode", cut.mode}, {"substeps", cut.substeps},
         {"density_scale", cut.density_scale}, {"wall_s", wall}, {"wall_with_geostatic_s", wall_all},
         {"steps", r.steps}, {"t_end", r.t}, {"dt", r.dt}, {"dt_limited_by", r.dt_limited_by},
-        {"dt_by_solver", dt_summary(r)},
+        {"dt_by_solver", dt_summary(r)}, {"dt_estimates", r.dt_estimates}, {"dt_expired", r.dt_expired},
         {"geostatic", {{"steps", g.steps}, {"t", g.t}, {"equilibrium_ratio", g.equilibrium_ratio},
                        {"reached", g.reached_equilibrium}}},
         {"nodes", blade.num_nodes()}, {"particles", soil->size()},

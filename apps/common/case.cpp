@@ -336,6 +336,8 @@ void CaseRun::run() {
       {"dt", result_.dt},
       {"dt_limited_by", result_.dt_limited_by},
       {"dt_by_solver", dt_summary(result_)},
+      {"dt_estimates", result_.dt_estimates},
+      {"dt_expired", result_.dt_expired},
       {"equilibrium_ratio", result_.equilibrium_ratio},
       {"nodes", blocks_.num_nodes()},
       {"particles", particles},

@@ -19,6 +19,7 @@ RunControl::Progress progress_mode() {
 DtEstimate Scheduler::stable_dt(RunResult& r) const {
   DtEstimate best;
   r.dt_by_solver.clear();
+  ++r.dt_estimates;
   for (const Solver* s : solvers_) {
     const DtEstimate e = s->stable_dt();
     r.dt_by_solver.emplace_back(s->name(), e);
@@ -110,6 +111,7 @@ RunResult Scheduler::run(const RunControl& c) {
     s.t = done.t;
     bool expired = false;
     for (const Solver* v : solvers_) expired = v->dt_expired() || expired;
+    if (s.step % c.dt_every != 0 && expired) ++r.dt_expired;
     if (s.step % c.dt_every == 0 || expired) {
       phase("stable_dt");
       est = stable_dt(r);

@@ -363,7 +363,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   const bool margins = travel && !full;
   // A margin is kept on the clock of its host's patch (travel.hpp), within one layout of the patches.
   if (margin_at_.size() != static_cast<std::size_t>(ne) || (travel && travel->layout() != margin_layout_)) {
-    margin_at_.assign(ne, 0.0), margin_slack_.assign(ne, -1.0);
+    margin_at_.assign(ne, 0.0), margin_slack_.assign(ne, -1.0), margin_patch_.assign(ne, 0);
     margins_whole_ = false;
     if (travel) margin_layout_ = travel->layout();
   }
@@ -374,6 +374,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
     for (int t = 0; t < travel->num_patches(); ++t) latest = std::max(latest, clock[t]);
   double* m_at = margin_at_.data();
   double* m_slack = margin_slack_.data();
+  int* m_patch = margin_patch_.data();
   bool all_ok = true;
   long evaluated = 0;
   // Every check is within its margin when the least margin holds from the earliest evaluation on
@@ -393,7 +394,7 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
       int need[cdem::kChunk], nn = 0;
       for (int q = q0; q < q1; ++q) {
         const int e = leaders[q];
-        if (margins && within_slack(clock[patch[keys[e][0]]], m_at[e], m_slack[e])) ok[e] = 1;
+        if (margins && within_slack(clock[m_patch[e]], m_at[e], m_slack[e])) ok[e] = 1;
         else need[nn++] = e;
       }
       evaluated += nn;
@@ -401,7 +402,10 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
         const int e = need[i];
         ok[e] = h;
         all_ok = all_ok && h;
-        if (margins) m_slack[e] = h ? element_slack(x, r, keys[e], rules, w) : -1.0, m_at[e] = clock[patch[keys[e][0]]];
+        if (margins) {
+          m_patch[e] = patch[keys[e][0]];  // the host's patch, fixed within a layout
+          m_slack[e] = h ? element_slack(x, r, keys[e], rules, w) : -1.0, m_at[e] = clock[m_patch[e]];
+        }
       });
       if (margins)
         for (int q = q0; q < q1; ++q)
@@ -540,12 +544,13 @@ bool ElementSystem::update(const std::vector<double>& xs, const std::vector<doub
   if (!same_keys || host_start_.size() != static_cast<std::size_t>(np) + 1) index_keys(np, created);
   // The margins follow their elements; a new element has none yet (without a change they stay).
   if (!same_keys || margin_at_.size() != static_cast<std::size_t>(nk)) {
-    at_next_.assign(nk, 0.0), slack_next_.assign(nk, -1.0);
+    at_next_.assign(nk, 0.0), slack_next_.assign(nk, -1.0), patch_next_.assign(nk, 0);
     for (int e = 0; e < nk; ++e)
       if (was[e] >= 0 && static_cast<std::size_t>(was[e]) < margin_at_.size())
-        at_next_[e] = margin_at_[was[e]], slack_next_[e] = margin_slack_[was[e]];
+        at_next_[e] = margin_at_[was[e]], slack_next_[e] = margin_slack_[was[e]], patch_next_[e] = margin_patch_[was[e]];
     margin_at_.swap(at_next_);
     margin_slack_.swap(slack_next_);
+    margin_patch_.swap(patch_next_);
   }
   // N is the triangle's (clique_size is symmetric in its three particles): each leader's is
   // computed, and its copies take it.

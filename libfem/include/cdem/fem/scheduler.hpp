@@ -45,6 +45,7 @@ struct RunResult {
   // Each solver's own stable step (before the safety factor) at the last estimate, by its name:
   // which entity limits each, and so by how much the one in force sits below the others.
   std::vector<std::pair<std::string, DtEstimate>> dt_by_solver;
+  long dt_estimates = 0, dt_expired = 0;  // stable steps estimated; of them, because one expired
   double equilibrium_ratio = 0;  // last measured (0 if never checked)
   bool reached_equilibrium = false;
 };

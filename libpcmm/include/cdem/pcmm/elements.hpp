@@ -93,6 +93,7 @@ class ElementSystem {
   std::vector<int> n_, leader_, leader_list_, host_start_;
   std::vector<char> ok_;
   std::vector<double> margin_at_, margin_slack_;  // per element: the deletion check's margin
+  std::vector<int> margin_patch_;                 // and the patch whose clock it is on
   // The earliest evaluation and the least slack over the leaders, and whether they stand for every
   // leader (since the last pass over them, no element failed and the set was not rebuilt).
   double margin_at_min_ = 0, margin_slack_min_ = -1;
@@ -109,6 +110,7 @@ class ElementSystem {
   std::vector<int> was_, n_next_, old_leader_, new_of_old_;
   std::vector<char> search_;
   std::vector<double> at_next_, slack_next_;
+  std::vector<int> patch_next_;
   long hosts_examined_ = 0, checks_evaluated_ = 0;
   bool updated_ = false;
   bool previous_is_keys_ = false;  // the last update kept the keys: previous_ is not filled
