@@ -52,9 +52,7 @@ class Travel {
   void advance(const std::vector<double>& x);
 
   int num_patches() const { return static_cast<int>(clock_.size()); }
-  int patch_of(int particle) const { return patch_of_[particle]; }
   const int* patch_index() const { return patch_of_.data(); }  // per particle: its patch
-  double clock(int patch) const { return clock_[patch]; }
   const double* clocks() const { return clock_.data(); }
   // How far the patch's clock advanced in the last step.
   double step(int patch) const { return step_[patch]; }
@@ -62,7 +60,6 @@ class Travel {
   const std::vector<int>& order() const { return order_; }
   int patch_start(int t) const { return start_[t]; }
   long layout() const { return layout_; }
-  long halo_size() const { return static_cast<long>(halo_.size()); }
 
  private:
   std::vector<int> order_, start_, patch_of_, halo_start_, halo_;
