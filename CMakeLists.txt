@@ -53,6 +53,7 @@ add_subdirectory(libfem)
 add_subdirectory(libpcmm)
 add_subdirectory(libcoupling)
 if(CDEM_BUILD_APPS OR CDEM_BUILD_TESTS)  # the tests run the case executables
+  find_package(CLI11 REQUIRED)  # the executables' options (apps/common/case_options.hpp)
   add_subdirectory(apps)
 endif()
 if(CDEM_BUILD_TESTS)

@@ -1,7 +1,7 @@
 # Case executables: each a short recipe over the shared case runner.
-add_library(cdem_case STATIC common/case.cpp)
+add_library(cdem_case STATIC common/case.cpp common/case_options.cpp)
 target_include_directories(cdem_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(cdem_case PUBLIC cdem::fem cdem::pcmm cdem::coupling)
+target_link_libraries(cdem_case PUBLIC cdem::fem cdem::pcmm cdem::coupling CLI11::CLI11)
 
 set(CDEM_APPS cdem_run gravity_column wave_bar uniaxial_compression blade_soil water_blocks contact_burst)
 foreach(app ${CDEM_APPS})

@@ -16,12 +16,10 @@
 // Sample runs:
 //   contact_burst                  the paper's lattice, 3.6 ms, out/contact_burst
 //   contact_burst --quick          the lattice twice as coarse over 0.6 ms (CI)
-//   contact_burst --threads 1 --no-plot
+//   contact_burst --threads 1
+// The paper's figures 22-24, with its values marked: scripts/plot_contact_burst.py OUT.
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <iostream>
 
 #include "case.hpp"
 
@@ -97,12 +95,5 @@ int main(int argc, char** argv) {
       return f;
     }());
     run.finish();
-
-    // 5. The paper's figures 22-24 with its values marked (scripts/plot_contact_burst.py).
-    if (opt.plot) {
-      const std::string cmd = "/usr/bin/python3 '" + data_dir() + "/scripts/plot_contact_burst.py' '" + opt.out + "'";
-      if (std::filesystem::exists("/usr/bin/python3") && std::system(cmd.c_str()) != 0)
-        std::cerr << "warning: the plot failed (" << cmd << ")\n";
-    }
   });
 }

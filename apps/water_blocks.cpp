@@ -16,7 +16,6 @@
 //   water_blocks --scene scenes/water_four_columns.json --weakly-compressible --out out/water_four_wc
 //   water_blocks --scene scenes/dam_break.json --quick
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <vector>
@@ -27,15 +26,11 @@ using namespace cdem;
 
 int main(int argc, char** argv) {
   return case_main([&] {
-    // 1. Options: the case's own, then the common ones.
+    // 1. Options: the common ones and the case's own.
+    CaseCommandLine cli("water_blocks", "water_four_columns");
     bool weak = false;
-    std::vector<char*> args;
-    for (int i = 0; i < argc; ++i) {
-      if (std::strcmp(argv[i], "--weakly-compressible") == 0) weak = true;
-      else args.push_back(argv[i]);
-    }
-    CaseOptions opt = parse_case_options("water_blocks", static_cast<int>(args.size()), args.data(), "water_four_columns",
-                                         "  --weakly-compressible  K = rho (10 x 2 sqrt(g H))^2 for the water\n");
+    cli.app().add_flag("--weakly-compressible", weak, "K = rho (10 x 2 sqrt(g H))^2 for the water");
+    const CaseOptions opt = cli.parse(argc, argv);
     Scene scene = load_scene(opt.scene);
 
     // 2. The water column's height, and the weakly compressible bulk modulus K = rho (10 u)^2.

@@ -14,7 +14,7 @@ for model in ${MODELS:-fem regular cross}; do
   for level in $(seq 0 "$max_level"); do
     for case in gravity_column wave_bar; do
       echo "bench-accuracy: $case --model $model --level $level"
-      "build/apps/$case" --model "$model" --level "$level" --threads "$threads" --no-plot \
+      "build/apps/$case" --model "$model" --level "$level" --threads "$threads" \
         --out "$out/${case}_${model}_l${level}" > "$out/${case}_${model}_l${level}.log"
     done
   done

@@ -12,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 out=out/demo
-build/apps/water_blocks --scene scenes/water_near_blocks.json --weakly-compressible --t-end 0.5 --threads 1 --no-plot \
+build/apps/water_blocks --scene scenes/water_near_blocks.json --weakly-compressible --t-end 0.5 --threads 1 \
   --out "$out" "$@"
 frames=$(grep -c '<DataSet' "$out/particles_water.pvd")
 /usr/bin/python3 scripts/plot_water_blocks.py --snapshots "$out/demo.png" "$out" 0 $((frames / 3)) \

@@ -14,6 +14,10 @@ build/apps/wave_bar --out "$out/wave_bar" > "$out/wave_bar.log"
 build/apps/uniaxial_compression --out "$out/uniaxial_compression" > "$out/uniaxial_compression.log"
 build/apps/uniaxial_compression --scene scenes/uniaxial_compression_cross.json \
   --out "$out/uniaxial_compression_cross" > "$out/uniaxial_compression_cross.log"
+# The executables draw nothing: each case's PNG comes from its output folder.
+for run in gravity_column wave_bar uniaxial_compression uniaxial_compression_cross; do
+  $py scripts/plot_case.py "${run%_cross}" "$out/$run"
+done
 cp "$out/gravity_column/gravity_column.png" "$img/gravity_column.png"
 cp "$out/wave_bar/wave_bar.png" "$img/wave_bar.png"
 cp "$out/uniaxial_compression/uniaxial_compression.png" "$img/uniaxial_compression.png"

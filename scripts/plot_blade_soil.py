@@ -43,12 +43,16 @@ def read_vtu(path):
     return r.GetOutput()
 
 
+def series(out, name):
+    """{time: file} of one .pvd series."""
+    return {float(ds.get("timestep")): os.path.join(out, ds.get("file"))
+            for ds in ET.parse(os.path.join(out, name)).getroot().iter("DataSet")}
+
+
 def frames(out):
-    """(time, particle file, blade file) from the .pvd."""
-    by_t = {}
-    for ds in ET.parse(os.path.join(out, "blade_soil.pvd")).getroot().iter("DataSet"):
-        by_t.setdefault(float(ds.get("timestep")), {})[int(ds.get("part"))] = os.path.join(out, ds.get("file"))
-    return [(t, f[0], f[1]) for t, f in sorted(by_t.items()) if 0 in f and 1 in f]
+    """(time, particle file, blade file) from the soil's and the blade's .pvd series."""
+    soil, blade = series(out, "particles.pvd"), series(out, "blocks.pvd")
+    return [(t, soil[t], blade[t]) for t in sorted(soil) if t in blade]
 
 
 def snapshots(out, png):
@@ -121,7 +125,7 @@ def main():
         ax.plot(m["t"], m["blade.fy"] / 1e3, "--", label=f"fy {lab}")
     save(fig, ax, "soil force on the blade (kN per m)", "", prefix + "_force.png")
 
-    if os.path.exists(os.path.join(a.outs[0], "blade_soil.pvd")):
+    if os.path.exists(os.path.join(a.outs[0], "particles.pvd")):
         snapshots(a.outs[0], prefix + "_snapshots.png")
 
 

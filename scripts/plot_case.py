@@ -4,7 +4,8 @@
 Usage:
     /usr/bin/python3 scripts/plot_case.py <case> <outdir>
 
-Writes <outdir>/<case>.png. The case executables call this after a run (unless --no-plot).
+Writes <outdir>/<case>.png. scripts/make-figures.sh calls it after the runs it makes; the case
+executables draw nothing.
 Needs only numpy and matplotlib (Debian's /usr/bin/python3); draws with the Agg backend.
 
 Cases:

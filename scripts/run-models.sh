@@ -16,7 +16,7 @@ dirs=()
 # run CASE SCENE MODEL: one run into out/models/<scene>_<model>.
 run() {
   echo "run-models: $1 --scene scenes/$2.json --model $3"
-  "build/apps/$1" --scene "scenes/$2.json" --model "$3" --threads "$threads" --no-plot --out "$out/${2}_$3" \
+  "build/apps/$1" --scene "scenes/$2.json" --model "$3" --threads "$threads" --out "$out/${2}_$3" \
     > "$out/${2}_$3.log"
   dirs+=("$out/${2}_$3")
 }

@@ -23,7 +23,7 @@ namespace {
 nlohmann::json run_case(const std::string& app, const std::string& args, const std::string& tag) {
   const fs::path out = fs::temp_directory_path() / ("cdem_case_" + tag);
   fs::remove_all(out);
-  const std::string cmd = std::string(CDEM_APPS_DIR) + "/" + app + " --no-plot --out " + out.string() + " " + args +
+  const std::string cmd = std::string(CDEM_APPS_DIR) + "/" + app + " --out " + out.string() + " " + args +
                           " > " + (out.string() + ".log") + " 2>&1";
   const int rc = std::system(cmd.c_str());
   EXPECT_EQ(rc, 0) << cmd << " (log in " << out.string() << ".log)";

@@ -19,7 +19,7 @@ TEST(CouplingCases, WaterBlocksQuickRuns) {
   // Ritter's bound x_gate + 2 sqrt(g H) t (plus a particle radius: the front is a centre).
   const fs::path out = fs::temp_directory_path() / "cdem_case_water_blocks";
   fs::remove_all(out);
-  const std::string cmd = std::string(CDEM_APPS_DIR) + "/water_blocks --no-plot --quick --weakly-compressible --scene " +
+  const std::string cmd = std::string(CDEM_APPS_DIR) + "/water_blocks --quick --weakly-compressible --scene " +
                           CDEM_SOURCE_DIR + "/scenes/water_two_columns.json --out " + out.string() + " > " +
                           out.string() + ".log 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;

@@ -560,7 +560,7 @@ TEST(InputErrors, ProfileOutsideBody) {
 
 // Control: good options parse.
 TEST(InputErrors, GoodOptionsAreAccepted) {
-  std::vector<std::string> args = {"wave_bar", "--level", "2", "--threads", "3", "--out", "o", "--quick", "--no-plot"};
+  std::vector<std::string> args = {"wave_bar", "--level", "2", "--threads", "3", "--out", "o", "--quick"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   cdem::CaseOptions o;
@@ -569,7 +569,6 @@ TEST(InputErrors, GoodOptionsAreAccepted) {
   EXPECT_EQ(o.threads, 3);
   EXPECT_EQ(o.out, "o");
   EXPECT_TRUE(o.quick);
-  EXPECT_FALSE(o.plot);
 }
 
 // Rule: an unknown option is rejected, naming it.

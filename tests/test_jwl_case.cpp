@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 TEST(Cases, ContactBurstQuick) {
   const fs::path out = fs::temp_directory_path() / "cdem_case_contact_burst";
   fs::remove_all(out);
-  const std::string cmd = std::string(CDEM_APPS_DIR) + "/contact_burst --quick --no-plot --out " + out.string() +
+  const std::string cmd = std::string(CDEM_APPS_DIR) + "/contact_burst --quick --out " + out.string() +
                           " > " + out.string() + ".log 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream in(out / "summary.json");

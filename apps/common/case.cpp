@@ -2,13 +2,14 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 
 #include "cdem/fem/block_builder.hpp"
 #include "cdem/fem/block_output.hpp"
@@ -23,74 +24,11 @@ namespace fs = std::filesystem;
 
 namespace cdem {
 
-std::string data_dir() {
-  if (const char* d = std::getenv("CDEM_DATA_DIR"); d && *d) return d;
-  auto holds = [](const fs::path& p) { return fs::is_directory(p / "scenes") && fs::is_directory(p / "scripts"); };
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec)
-    for (fs::path p = exe.parent_path(); !p.empty(); p = p.parent_path()) {
-      if (holds(p)) return p.string();
-      if (holds(p / "share" / "cdem")) return (p / "share" / "cdem").string();
-      if (p == p.root_path()) break;
-    }
-  return ".";
-}
-
-CaseOptions parse_case_options(const std::string& name, int argc, char** argv, const std::string& default_scene,
-                               const std::string& own_options) {
-  CaseOptions o;
-  o.name = name;
-  o.out = "out/" + name;
-  const std::string scene_name = default_scene.empty() ? name : default_scene;
-  o.scene = data_dir() + "/scenes/" + scene_name + ".json";
-  auto need = [&](int& i) -> std::string {
-    if (i + 1 >= argc) throw InputError(std::string("option ") + argv[i] + " needs a value");
-    return argv[++i];
-  };
-  auto to_int = [](const std::string& opt, const std::string& v, int lo, int hi) {
-    char* end = nullptr;
-    const long x = std::strtol(v.c_str(), &end, 10);
-    if (v.empty() || *end || x < lo || x > hi)
-      throw InputError("option " + opt + " must be an integer in [" + std::to_string(lo) + ", " +
-                       std::to_string(hi) + "], got '" + v + "'");
-    return static_cast<int>(x);
-  };
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out") o.out = need(i);
-    else if (a == "--scene") o.scene = need(i);
-    else if (a == "--model") o.model = need(i);
-    else if (a == "--level") o.level = to_int(a, need(i), 0, 8);
-    else if (a == "--threads") o.threads = to_int(a, need(i), 1, 1024);
-    else if (a == "--t-end") {
-      const std::string v = need(i);
-      char* end = nullptr;
-      o.t_end = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end || !(o.t_end > 0)) throw InputError("option --t-end must be a time > 0 (s), got '" + v + "'");
-    }
-    else if (a == "--quick") o.quick = true;
-    else if (a == "--no-plot") o.plot = false;
-    else if (a == "--validate") o.validate = true;
-    else if (a == "--help" || a == "-h") {
-      std::cout << "usage: " << name
-                << " [--out DIR] [--scene FILE] [--model fem|regular|cross|random] [--level K] [--threads N] [--t-end T] [--quick] [--no-plot] [--validate]\n"
-                   "  --out DIR     output folder (default out/" << name << ")\n"
-                   "  --scene FILE  scene file (default scenes/" << scene_name << ".json)\n"
-                   "  --model NAME  fem (blocks), or a PCMM particle model of the scene's \"models\"\n"
-                   "  --level K     refinement: each level halves the cell size (default 0)\n"
-                   "  --threads N   OpenMP threads\n"
-                   "  --t-end T     stop at T (s) instead of the scene's time.t_end\n"
-                   "  --quick       a short run (the scene's time.quick_t_end), for CI\n"
-                   "  --no-plot     do not draw the PNG\n"
-                   "  --validate    check a particle model's elements with CGAL at the start and the end\n"
-                << own_options;
-      std::exit(0);
-    } else {
-      throw InputError("unknown option '" + a + "' (see --help)");
-    }
-  }
-  return o;
+Scene load_scene(const std::string& file, const std::string& key, nlohmann::json& section) {
+  nlohmann::json j = read_json_file(file);
+  section = j.contains(key) ? j[key] : nlohmann::json::object();
+  j.erase(key);
+  return parse_scene(j, file);
 }
 
 CaseRun::CaseRun(CaseOptions opt) : CaseRun(opt, load_scene(opt.scene)) {}
@@ -145,7 +83,7 @@ CaseRun::CaseRun(CaseOptions opt, Scene scene) : opt_(std::move(opt)), scene_(st
   if (opt_.model == "fem") {
     if (!scene_.blocks.empty()) {
       build_blocks(scene_, opt_.level, blocks_);
-      scheduler_.add(&blocks_);
+      solvers_.push_back(&blocks_);
     }
     monitors_ = std::make_unique<BlockMonitors>(scene_, blocks_);
     // Particle sets beside the blocks, then the contacts between them (the coupling layer).
@@ -154,7 +92,7 @@ CaseRun::CaseRun(CaseOptions opt, Scene scene) : opt_(std::move(opt)), scene_(st
         throw InputError(scene_.file + ": --level refines only random particle sets ('" + ps.name + "' is " +
                          ps.packing.type + ")");
       sets_.push_back(pcmm::build_particles(scene_, ps, opt_.level));
-      scheduler_.add(sets_.back().get());
+      solvers_.push_back(sets_.back().get());
     }
     for (const auto& c : scene_.contacts) {
       auto cs = std::make_unique<coupling::PointEdgeContacts>(c.name, contact_law(scene_, c), contact_skin(scene_, c));
@@ -187,8 +125,7 @@ CaseRun::CaseRun(CaseOptions opt, Scene scene) : opt_(std::move(opt)), scene_(st
       scene_.resolved["contacts_resolved"][c.name] = {{"K_n", l.kn}, {"K_s", l.ks}, {"C", l.cohesion}, {"T", l.tension},
                                                       {"phi", l.phi_deg}, {"area", l.area > 0 ? nlohmann::json(l.area) : nlohmann::json("auto")},
                                                       {"skin", contact_skin(scene_, c)}};
-      scheduler_.add(cs.get());
-      contacts_.push_back(std::move(cs));
+      add_contacts(std::move(cs));
     }
   } else {
     const auto it = scene_.models.find(opt_.model);
@@ -198,12 +135,22 @@ CaseRun::CaseRun(CaseOptions opt, Scene scene) : opt_(std::move(opt)), scene_(st
       throw InputError("--model '" + opt_.model + "' is not available for " + scene_.file + " (models: " + known + ")");
     }
     const ParticleModelSpec& m = it->second;
-    if (scene_.blocks.size() != 1)
-      throw InputError(scene_.file + ": a particle model replaces the scene's one block; scenes with more blocks "
-                       "need the coupling layer");
     particles_ = pcmm::build_particles(scene_, m, opt_.level);
     monitors_ = std::make_unique<pcmm::ParticleMonitors>(scene_, *particles_);
-    scheduler_.add(particles_.get());
+    solvers_.push_back(particles_.get());
+    // The blocks beside the model (a blade beside the soil) as the scene gives them: --level
+    // refines the model only. Their contacts with it are the case's (add_contacts): the scene's
+    // "contacts" join particle sets and blocks.
+    Scene beside = scene_;
+    beside.blocks.clear(), beside.boundaries.clear();
+    for (const auto& b : scene_.blocks)
+      if (b.name != m.body) beside.blocks.push_back(b);
+    for (const auto& b : scene_.boundaries)
+      if (b.where.block != m.body) beside.boundaries.push_back(b);
+    if (!beside.blocks.empty()) {
+      build_blocks(beside, 0, blocks_);
+      solvers_.push_back(&blocks_);
+    }
   }
   t_end_ = opt_.t_end > 0 ? opt_.t_end : opt_.quick ? std::min(scene_.quick_t_end, scene_.time.t_end) : scene_.time.t_end;
 }
@@ -220,6 +167,25 @@ std::string frame_name(const char* what, int k) {
   return buf;
 }
 }  // namespace
+
+Solver& CaseRun::add_solver(std::unique_ptr<Solver> s, const Solver* replaces) {
+  Solver* added = s.get();
+  own_.push_back(std::move(s));
+  if (!replaces) {
+    solvers_.push_back(added);
+    return *added;
+  }
+  const auto at = std::find(solvers_.begin(), solvers_.end(), replaces);
+  if (at == solvers_.end()) throw std::logic_error("CaseRun::add_solver: " + replaces->name() + " is not in the run");
+  *at = added;
+  return *added;
+}
+
+coupling::PointEdgeContacts& CaseRun::add_contacts(std::unique_ptr<coupling::PointEdgeContacts> c) {
+  solvers_.push_back(c.get());
+  contacts_.push_back(std::move(c));
+  return *contacts_.back();
+}
 
 const pcmm::ParticleSolver& CaseRun::particle_set(const std::string& name) const {
   for (const auto& p : sets_)
@@ -240,11 +206,33 @@ void CaseRun::run() {
             << " contact relations; t_end " << t_end_ << " s, " << set_threads(0)
             << " threads; the resolved scene is in " << opt_.out << "/scene_resolved.json\n";
 
+  // The stages, each on its own scheduler: its solvers, its energy ledger, its clock from 0.
+  const auto wall_stages = std::chrono::steady_clock::now();
+  nlohmann::json stages = nlohmann::json::object();
+  for (const Stage& st : stages_) {
+    if (st.before) st.before();
+    Scheduler s;
+    for (Solver* v : st.solvers.empty() ? solvers_ : st.solvers) s.add(v);
+    RunControl c = scene_.time;
+    c.t_end = st.t_max;
+    c.equilibrium_ratio = st.equilibrium_ratio;
+    c.progress = progress_mode();
+    const RunResult r = s.run(c);
+    std::cout << st.name << ": " << r.steps << " steps to t = " << r.t << " s";
+    if (st.equilibrium_ratio > 0)
+      std::cout << ", unbalanced-force ratio " << r.equilibrium_ratio << (r.reached_equilibrium ? " (equilibrium)" : " (NOT reached)");
+    std::cout << std::endl;
+    stages[st.name] = {{"steps", r.steps}, {"t", r.t}, {"equilibrium_ratio", r.equilibrium_ratio},
+                       {"reached", r.reached_equilibrium}};
+    if (st.after) st.after();
+  }
+
+  for (Solver* v : solvers_) scheduler_.add(v);
   RunControl rc = scene_.time;
   rc.t_end = t_end_;
   rc.progress = progress_mode();
 
-  // One series per body kind: the blocks, the particle model, and each particle set.
+  // One series per body kind: the particle model, the blocks, and each particle set.
   struct Series {
     std::string stem;
     std::function<void(const std::string&)> write;
@@ -253,7 +241,7 @@ void CaseRun::run() {
   std::vector<Series> series;
   if (particles_) series.push_back({"particles", [&](const std::string& f) { pcmm::write_particle_frame(f, *particles_); },
                                     PvdSeries(opt_.out + "/particles.pvd")});
-  else if (blocks_.num_nodes() > 0)
+  if (blocks_.num_nodes() > 0)
     series.push_back({"blocks", [&](const std::string& f) { write_block_frame(f, blocks_); }, PvdSeries(opt_.out + "/blocks.pvd")});
   for (std::size_t k = 0; k < sets_.size(); ++k) {
     const std::string stem = "particles_" + scene_.particle_sets[k].name;
@@ -276,6 +264,7 @@ void CaseRun::run() {
   monitors_->sample(0.0);
   if (scene_.frames > 0) write_frame(0.0);
   scheduler_.add_observer([&](const StepInfo& s, const RunResult& r) {
+    step_ = s;
     const bool last = s.t >= t_end_ * (1 - 1e-12) || r.reached_equilibrium ||
                       (rc.max_steps >= 0 && r.steps >= rc.max_steps);
     if (s.t >= next_sample * (1 - 1e-12) || last) {
@@ -287,6 +276,7 @@ void CaseRun::run() {
       while (next_frame <= s.t * (1 + 1e-12)) next_frame += frame_dt;
     }
   });
+  for (auto& o : observers_) scheduler_.add_observer(o);
   // --validate (particle models): the CGAL checks of the element system (validator.hpp).
   nlohmann::json validation;
   auto validate = [&](const std::string& when) {
@@ -311,7 +301,8 @@ void CaseRun::run() {
   validate("start");
   const auto t0 = std::chrono::steady_clock::now();
   result_ = scheduler_.run(rc);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto t1 = std::chrono::steady_clock::now();
+  const double wall = std::chrono::duration<double>(t1 - t0).count();
 
   monitors_->write_csv(opt_.out + "/monitors.csv");
   if (monitors_->has_profile()) monitors_->write_profile_csv(opt_.out + "/profile.csv");
@@ -361,6 +352,10 @@ void CaseRun::run() {
       {"errors", nlohmann::json::object()},
       {"values", nlohmann::json::object()},
   };
+  if (!stages_.empty()) {
+    summary_["stages"] = stages;
+    summary_["wall_with_stages_s"] = std::chrono::duration<double>(t1 - wall_stages).count();
+  }
   validate("end");
   if (!validation.empty()) {
     summary_["validation"] = validation;
@@ -378,13 +373,6 @@ void CaseRun::finish() {
   for (const char* k : {"errors", "values"})
     for (auto it = summary_[k].begin(); it != summary_[k].end(); ++it)
       std::cout << "  " << k << "." << it.key() << " = " << it.value() << "\n";
-  if (opt_.plot) {
-    const std::string script = data_dir() + "/scripts/plot_case.py";
-    if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
-      const std::string cmd = "/usr/bin/python3 '" + script + "' " + opt_.name + " '" + opt_.out + "'";
-      if (std::system(cmd.c_str()) != 0) std::cerr << "warning: the plot failed (" << cmd << ")\n";
-    }
-  }
   std::cout << "output in " << fs::absolute(opt_.out).string() << "\n";
 }
 

@@ -1,12 +1,14 @@
 #pragma once
-// What every case executable shares: its options, the run of a scene with monitors, VTK frames
-// and the energy ledger, and summary.json. A case's own file then reads as a recipe: run, compare
-// with its reference, report.
+// What every case executable shares: its options (case_options.hpp), the run of a scene with its
+// stages, monitors, VTK frames and the energy ledger, and summary.json. A case's own file then
+// reads as a recipe: run, compare with its reference, report. Its PNG is drawn afterwards by a
+// script in scripts/ that reads the output folder (docs/cases.md).
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "case_options.hpp"
 #include "cdem/coupling/point_edge_contacts.hpp"
 #include "cdem/fem/block_solver.hpp"
 #include "cdem/fem/monitors.hpp"
@@ -16,55 +18,63 @@
 
 namespace cdem {
 
-struct CaseOptions {
-  std::string name;    // the case, e.g. "wave_bar"
-  std::string out;     // --out DIR (default out/<case>)
-  std::string scene;   // --scene FILE (default scenes/<case>.json)
-  std::string model = "fem";  // fem, or a particle model of the scene (regular, cross, random)
-  int level = 0;       // --level K: each level halves the cell size
-  int threads = 0;     // --threads N (0: OpenMP's default)
-  bool quick = false;  // --quick: a short run for CI
-  bool plot = true;    // --no-plot skips the PNG
-  bool validate = false;  // --validate: check a particle model's element system with CGAL, at the start and the end
-  double t_end = 0;    // --t-end T: stop at T instead of the scene's time.t_end (0: the scene's)
+// A stage before the recorded run (docs/design.md "Staged runs"), such as a geostatic stage:
+// `solvers` (the run's own when empty) run from t = 0 to t_max, or until the unbalanced-force ratio
+// falls below equilibrium_ratio (when > 0), on the scene's other time settings. `before` and
+// `after` change what the stage and the next one need (damping, a reference state). Monitors and
+// frames record the run itself, after its stages; summary.json's "stages" gives each stage's
+// steps, time and ratio.
+struct Stage {
+  std::string name;
+  std::vector<Solver*> solvers;
+  double t_max = 0, equilibrium_ratio = 0;
+  std::function<void()> before, after;
 };
 
-// Parses the common options; prints usage (the common options, then `own_options`, the case's own
-// lines) and exits on --help; InputError on a bad option. The default scene is
-// scenes/<default_scene>.json, scenes/<name>.json when default_scene is empty.
-CaseOptions parse_case_options(const std::string& name, int argc, char** argv, const std::string& default_scene = "",
-                               const std::string& own_options = "");
-
-// Where the project's scenes/ and scripts/ are: $CDEM_DATA_DIR if set; else the first of the
-// executable's folder and its parents (a build tree, build/apps/) that holds both, or
-// <prefix>/share/cdem beside an installed bin/; else the current folder. Nothing is compiled in,
-// so a build or an installation can be moved.
-std::string data_dir();
+// A scene file with a case's own section (e.g. "cutting"): the scene without it, and the section,
+// which the case reads with Params::root(section, ..., &scene.resolved[key]).
+Scene load_scene(const std::string& file, const std::string& key, nlohmann::json& section);
 
 class CaseRun {
  public:
   explicit CaseRun(CaseOptions opt);
   CaseRun(CaseOptions opt, Scene scene);  // a scene already in memory (tests)
 
-  // Prints the resolved scene, runs to t_end (or equilibrium), samples monitors, writes frames,
-  // monitors.csv and profile.csv, and fills the standard summary keys.
+  // Runs the stages, then the run itself to t_end (or equilibrium): samples monitors, writes the
+  // resolved scene, frames, monitors.csv and profile.csv, and fills the standard summary keys.
   void run();
   // Adds an error (against a reference) or a value to summary.json.
   void error(const std::string& key, double v) { summary_["errors"][key] = v; }
   void value(const std::string& key, double v) { summary_["values"][key] = v; }
-  // Writes summary.json and, unless --no-plot, draws the case's PNG with scripts/plot_case.py.
+  // Sets a top-level key of summary.json (after run()).
+  void report(const std::string& key, nlohmann::json v) { summary_[key] = std::move(v); }
+  // Writes summary.json.
   void finish();
+
+  // What a case adds before run(): a stage, a solver it built (owned by the run, taking the place
+  // of `replaces` in the run when given), a contact set (counted in summary.json), its own
+  // monitors in place of the scene's.
+  void add_stage(Stage s) { stages_.push_back(std::move(s)); }
+  Solver& add_solver(std::unique_ptr<Solver> s, const Solver* replaces = nullptr);
+  coupling::PointEdgeContacts& add_contacts(std::unique_ptr<coupling::PointEdgeContacts> c);
+  void set_monitors(std::unique_ptr<Monitors> m) { monitors_ = std::move(m); }
 
   const CaseOptions& options() const { return opt_; }
   const Scene& scene() const { return scene_; }
+  nlohmann::json& resolved() { return scene_.resolved; }  // written at the start of run()
   BlockSolver& blocks() { return blocks_; }
+  // The particle model that replaces a block (--model), if any.
+  pcmm::ParticleSolver* particles() { return particles_.get(); }
   const pcmm::ParticleSolver* particles() const { return particles_.get(); }
   // The scene's particle sets (bodies of particles beside the blocks) and contact relations.
   const std::vector<std::unique_ptr<pcmm::ParticleSolver>>& particle_sets() const { return sets_; }
   const pcmm::ParticleSolver& particle_set(const std::string& name) const;
   const std::vector<std::unique_ptr<coupling::PointEdgeContacts>>& contact_sets() const { return contacts_; }
-  // Called after every step, after the monitors and frames (a case's own histories).
-  void add_observer(Scheduler::Observer o) { scheduler_.add_observer(std::move(o)); }
+  // Called after every step of the run itself, after the monitors and frames (a case's own histories).
+  void add_observer(Scheduler::Observer o) { observers_.push_back(std::move(o)); }
+  // The last step of the run (step 0, t = dt = 0 before it), and its ledger.
+  const StepInfo& step() const { return step_; }
+  EnergyLedger ledger() const { return scheduler_.ledger(); }
   const Monitors& monitors() const { return *monitors_; }
   const RunResult& result() const { return result_; }
   const nlohmann::json& summary() const { return summary_; }
@@ -77,7 +87,12 @@ class CaseRun {
   std::unique_ptr<pcmm::ParticleSolver> particles_;
   std::vector<std::unique_ptr<pcmm::ParticleSolver>> sets_;
   std::vector<std::unique_ptr<coupling::PointEdgeContacts>> contacts_;
+  std::vector<std::unique_ptr<Solver>> own_;  // solvers a case added
+  std::vector<Solver*> solvers_;              // the run's, in the scheduler's order
+  std::vector<Stage> stages_;
+  std::vector<Scheduler::Observer> observers_;
   Scheduler scheduler_;
+  StepInfo step_;
   std::unique_ptr<Monitors> monitors_;
   RunResult result_;
   nlohmann::json summary_;

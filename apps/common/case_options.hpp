@@ -1,0 +1,55 @@
+#pragma once
+// The command line of every executable: the common options (CaseOptions) and a case's own, on one
+// CLI::App (CLI11), so that --help lists both and a bad option is an InputError naming the option
+// and the value (exit code 2 through case_main). docs/cases.md lists the options.
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "cdem/fem/params.hpp"
+
+namespace cdem {
+
+struct CaseOptions {
+  std::string name;    // the case, e.g. "wave_bar"
+  std::string out;     // --out DIR (default out/<case>)
+  std::string scene;   // --scene FILE (default scenes/<case>.json)
+  std::string model = "fem";  // fem, or a particle model of the scene (regular, cross, random)
+  int level = 0;       // --level K: each level halves the cell size
+  int threads = 0;     // --threads N (0: OpenMP's default)
+  bool quick = false;  // --quick: a short run for CI
+  bool validate = false;  // --validate: check a particle model's element system with CGAL, at the start and the end
+  double t_end = 0;    // --t-end T: stop at T instead of the scene's time.t_end (0: the scene's)
+};
+
+// Checks of an option's value whose messages name the value, e.g. "--level: must be an integer in
+// [0, 8], got '-1'".
+CLI::Validator integer_in(int lo, int hi);
+CLI::Validator number_in(const Range& r);
+CLI::Validator one_of(const std::vector<std::string>& allowed);
+
+class CaseCommandLine {
+ public:
+  // The common options of case `name`; its default scene is scenes/<default_scene>.json,
+  // scenes/<name>.json when default_scene is empty.
+  explicit CaseCommandLine(const std::string& name, const std::string& default_scene = "");
+  // Where a case adds its own options, before parse().
+  CLI::App& app() { return app_; }
+  // Prints the usage and exits 0 on --help; InputError on a bad option.
+  CaseOptions parse(int argc, char** argv);
+
+ private:
+  CLI::App app_;
+  CaseOptions o_;
+};
+
+// The common options alone (CaseCommandLine(name, default_scene).parse).
+CaseOptions parse_case_options(const std::string& name, int argc, char** argv, const std::string& default_scene = "");
+
+// Where the project's scenes/ and scripts/ are: $CDEM_DATA_DIR if set; else the first of the
+// executable's folder and its parents (a build tree, build/apps/) that holds both, or
+// <prefix>/share/cdem beside an installed bin/; else the current folder. Nothing is compiled in,
+// so a build or an installation can be moved.
+std::string data_dir();
+
+}  // namespace cdem
