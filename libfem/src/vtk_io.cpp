@@ -246,32 +246,50 @@ TriMesh read_mesh(const std::string& path) {
 
 void write_mesh(const std::string& path, const TriMesh& mesh) { write_vtu(path, mesh.xy, mesh.tri, {}, {}); }
 
-void write_vtu(const std::string& path, const std::vector<double>& xy,
-               const std::vector<std::array<int, 3>>& tri, const std::vector<Field>& point_data,
-               const std::vector<Field>& cell_data) {
+namespace {
+
+// Cells of K points each, of one VTK type; `what` names a cell in messages ("triangle", "line").
+template <std::size_t K>
+void write_cells(const std::string& path, const std::vector<double>& xy, const std::vector<std::array<int, K>>& cells_in,
+                 int vtk_type, const char* what, const std::vector<Field>& point_data,
+                 const std::vector<Field>& cell_data) {
   vtkNew<vtkUnstructuredGrid> grid;
   grid->SetPoints(make_points(xy, path));
   const vtkIdType num_points = grid->GetNumberOfPoints();
 
   vtkNew<vtkCellArray> cells;
-  cells->AllocateExact(static_cast<vtkIdType>(tri.size()), 3 * static_cast<vtkIdType>(tri.size()));
-  for (std::size_t e = 0; e < tri.size(); ++e) {
-    vtkIdType ids[3];
-    for (int k = 0; k < 3; ++k) {
-      ids[k] = tri[e][k];
+  cells->AllocateExact(static_cast<vtkIdType>(cells_in.size()), K * static_cast<vtkIdType>(cells_in.size()));
+  for (std::size_t e = 0; e < cells_in.size(); ++e) {
+    vtkIdType ids[K];
+    for (std::size_t k = 0; k < K; ++k) {
+      ids[k] = cells_in[e][k];
       // An index out of range would make a file that ParaView reads as garbage or crashes on.
       if (ids[k] < 0 || ids[k] >= num_points)
-        throw std::runtime_error(path + ": triangle " + std::to_string(e) + " names node " +
+        throw std::runtime_error(path + ": " + what + " " + std::to_string(e) + " names node " +
                                  std::to_string(ids[k]) + ", but there are " + std::to_string(num_points) +
                                  " nodes");
     }
-    cells->InsertNextCell(3, ids);
+    cells->InsertNextCell(static_cast<vtkIdType>(K), ids);
   }
-  grid->SetCells(VTK_TRIANGLE, cells);
+  grid->SetCells(vtk_type, cells);
 
   add_fields(grid->GetPointData(), point_data, num_points, "point", path);
-  add_fields(grid->GetCellData(), cell_data, static_cast<vtkIdType>(tri.size()), "cell", path);
+  add_fields(grid->GetCellData(), cell_data, static_cast<vtkIdType>(cells_in.size()), "cell", path);
   write_grid(path, grid);
+}
+
+}  // namespace
+
+void write_vtu(const std::string& path, const std::vector<double>& xy,
+               const std::vector<std::array<int, 3>>& tri, const std::vector<Field>& point_data,
+               const std::vector<Field>& cell_data) {
+  write_cells(path, xy, tri, VTK_TRIANGLE, "triangle", point_data, cell_data);
+}
+
+void write_vtu_lines(const std::string& path, const std::vector<double>& xy,
+                     const std::vector<std::array<int, 2>>& lines, const std::vector<Field>& point_data,
+                     const std::vector<Field>& cell_data) {
+  write_cells(path, xy, lines, VTK_LINE, "line", point_data, cell_data);
 }
 
 void write_vtu_points(const std::string& path, const std::vector<double>& xy,

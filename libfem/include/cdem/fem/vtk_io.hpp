@@ -40,6 +40,12 @@ void write_vtu(const std::string& path, const std::vector<double>& xy,
 void write_vtu_points(const std::string& path, const std::vector<double>& xy,
                       const std::vector<Field>& point_data);
 
+// Line segments (VTK_LINE cells, each naming two points) with point and cell data, as .vtu; the
+// same checks as write_vtu. Contact networks and springs are drawn this way.
+void write_vtu_lines(const std::string& path, const std::vector<double>& xy,
+                     const std::vector<std::array<int, 2>>& lines, const std::vector<Field>& point_data,
+                     const std::vector<Field>& cell_data);
+
 // A ParaView .pvd collection listing frames: <DataSet timestep="t" part="p" file="relative.vtu"/>.
 // VTK has no writer for a file series (the .pvd format belongs to ParaView), so this small XML
 // file is written by hand.
