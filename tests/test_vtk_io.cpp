@@ -33,6 +33,7 @@
 
 #include "cdem/fem/errors.hpp"
 #include "cdem/fem/mesh.hpp"
+#include "frame_reading.hpp"
 
 namespace fs = std::filesystem;
 using cdem::Field;
@@ -356,36 +357,7 @@ TEST_F(VtkIo, WriteVtuPointsReadsBackAsVertices) {
 
 // ---- .pvd series ----
 
-// The DataSet entries of a .pvd, parsed with VTK's XML parser (so the file must be valid XML).
-struct PvdEntry {
-  double time;
-  int part;
-  std::string file;
-};
-std::vector<PvdEntry> parse_pvd(const std::string& path) {
-  vtkNew<vtkXMLDataParser> parser;
-  parser->SetFileName(path.c_str());
-  EXPECT_EQ(parser->Parse(), 1) << path;
-  vtkXMLDataElement* root = parser->GetRootElement();
-  EXPECT_NE(root, nullptr);
-  if (!root) return {};
-  EXPECT_STREQ(root->GetName(), "VTKFile");
-  EXPECT_STREQ(root->GetAttribute("type"), "Collection");
-  vtkXMLDataElement* collection = root->FindNestedElementWithName("Collection");
-  EXPECT_NE(collection, nullptr);
-  if (!collection) return {};
-  std::vector<PvdEntry> entries;
-  for (int i = 0; i < collection->GetNumberOfNestedElements(); ++i) {
-    vtkXMLDataElement* ds = collection->GetNestedElement(i);
-    EXPECT_STREQ(ds->GetName(), "DataSet");
-    const char* t = ds->GetAttribute("timestep");
-    const char* p = ds->GetAttribute("part");
-    const char* f = ds->GetAttribute("file");
-    EXPECT_TRUE(t && p && f);
-    if (t && p && f) entries.push_back({std::strtod(t, nullptr), std::atoi(p), f});
-  }
-  return entries;
-}
+using cdem::test::parse_pvd;
 
 TEST_F(VtkIo, PvdSeriesListsFramesAndTimesAfterEachWrite) {
   const std::string path = file("run.pvd");

@@ -10,11 +10,14 @@
 #include <fstream>
 #include <iostream>
 
+#include "cdem/coupling/spring_output.hpp"
 #include "cdem/fem/block_builder.hpp"
 #include "cdem/fem/block_output.hpp"
 #include "cdem/fem/errors.hpp"
 #include "cdem/fem/parallel.hpp"
 #include "cdem/fem/vtk_io.hpp"
+#include "cdem/pcmm/contact_output.hpp"
+#include "cdem/pcmm/element_output.hpp"
 #include "cdem/pcmm/particle_builder.hpp"
 #include "cdem/pcmm/particle_monitors.hpp"
 #include "cdem/pcmm/validator.hpp"
@@ -244,22 +247,33 @@ void CaseRun::run() {
   rc.t_end = t_end_;
   rc.progress = progress_mode();
 
-  // One series per body kind: the blocks, the particle model, and each particle set.
+  // One series per body kind: the blocks, the particle model, and each particle set; and as the
+  // scene's "output" asks, each particle body's elements and contact network and each contact
+  // relation's springs (docs/output.md).
   struct Series {
     std::string stem;
     std::function<void(const std::string&)> write;
     PvdSeries pvd;
   };
   std::vector<Series> series;
-  if (particles_) series.push_back({"particles", [&](const std::string& f) { pcmm::write_particle_frame(f, *particles_); },
-                                    PvdSeries(opt_.out + "/particles.pvd")});
-  else if (blocks_.num_nodes() > 0)
-    series.push_back({"blocks", [&](const std::string& f) { write_block_frame(f, blocks_); }, PvdSeries(opt_.out + "/blocks.pvd")});
-  for (std::size_t k = 0; k < sets_.size(); ++k) {
-    const std::string stem = "particles_" + scene_.particle_sets[k].name;
-    const pcmm::ParticleSolver* ps = sets_[k].get();
-    series.push_back({stem, [ps](const std::string& f) { pcmm::write_particle_frame(f, *ps); }, PvdSeries(opt_.out + "/" + stem + ".pvd")});
-  }
+  auto add_series = [&](const std::string& stem, std::function<void(const std::string&)> write) {
+    series.push_back({stem, std::move(write), PvdSeries(opt_.out + "/" + stem + ".pvd")});
+  };
+  auto add_particles = [&](const std::string& suffix, const pcmm::ParticleSolver* ps) {
+    add_series("particles" + suffix, [ps](const std::string& f) { pcmm::write_particle_frame(f, *ps); });
+    if (scene_.output.elements)
+      add_series("elements" + suffix, [ps](const std::string& f) { pcmm::write_element_frame(f, *ps); });
+    if (scene_.output.contacts)
+      add_series("contacts" + suffix, [ps](const std::string& f) { pcmm::write_contact_frame(f, *ps); });
+  };
+  if (particles_) add_particles("", particles_.get());
+  else if (blocks_.num_nodes() > 0) add_series("blocks", [&](const std::string& f) { write_block_frame(f, blocks_); });
+  for (std::size_t k = 0; k < sets_.size(); ++k) add_particles("_" + scene_.particle_sets[k].name, sets_[k].get());
+  if (scene_.output.springs)
+    for (std::size_t k = 0; k < contacts_.size(); ++k) {
+      const coupling::PointEdgeContacts* cs = contacts_[k].get();
+      add_series("springs_" + scene_.contacts[k].name, [cs](const std::string& f) { coupling::write_spring_frame(f, *cs); });
+    }
   int frame = 0;
   auto write_frame = [&](double t) {
     for (Series& s : series) {

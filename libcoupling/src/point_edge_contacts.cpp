@@ -381,6 +381,18 @@ DtEstimate PointEdgeContacts::stable_dt() const {
   return best;
 }
 
+std::array<double, 2> PointEdgeContacts::point_position(int p) const {
+  const std::vector<double>& x = *sources_[point_src_[p]].x;
+  const int i = point_idx_[p];
+  return {x[2 * i], x[2 * i + 1]};
+}
+
+std::array<double, 2> PointEdgeContacts::edge_point(const PointEdgeContact& c) const {
+  auto node = [this](int n, int comp) { return (*sources_[node_src_[n]].x)[2 * node_idx_[n] + comp]; };
+  const int a = edge_a_[c.edge], b = edge_b_[c.edge];
+  return {c.wi * node(a, 0) + c.wj * node(b, 0), c.wi * node(a, 1) + c.wj * node(b, 1)};
+}
+
 std::string PointEdgeContacts::point_name(int p) const {
   const Source& s = sources_[point_src_[p]];
   return s.particles ? s.particles->particle_name(point_idx_[p]) : s.blocks->node_name(point_idx_[p]);

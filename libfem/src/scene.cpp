@@ -412,9 +412,13 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
   }
   if (auto o = root.optional_object("output")) {
     s.frames = o->integer("frames", 20, Range::closed(0, 1e6));
+    s.output.elements = o->flag("elements", false);
+    s.output.contacts = o->flag("contacts", false);
+    s.output.springs = o->flag("springs", true);
     o->finish();
   } else {
-    s.resolved["output"] = {{"frames", s.frames}};
+    s.resolved["output"] = {{"frames", s.frames}, {"elements", s.output.elements}, {"contacts", s.output.contacts},
+                            {"springs", s.output.springs}};
   }
   root.finish();
   if (s.blocks.empty() && s.particle_sets.empty()) throw InputError(file + ": the scene has no blocks and no particles");

@@ -84,6 +84,11 @@ class PointEdgeContacts final : public Solver {
   int num_points() const { return static_cast<int>(point_r_.size()); }
   int num_edges() const { return static_cast<int>(edge_a_.size()); }
   const EdgeCandidates& candidates() const { return cand_; }
+  // Where a contact's ends are now, from the solvers' current positions (not the step's gathered
+  // ones): the point, and its foot on the edge w_i x_i + w_j x_j (P18, the end vertex at a wedge
+  // contact). A frame draws the spring between them (spring_output.hpp).
+  std::array<double, 2> point_position(int p) const;
+  std::array<double, 2> edge_point(const PointEdgeContact& c) const;
   std::string point_name(int p) const;
   std::string edge_name(int e) const;
   // Elastic energy held in the springs now, sum fn^2 / 2 K_n + fs^2 / 2 K_s; and the energy that

@@ -128,6 +128,13 @@ struct ChargeSpec {
   double burn_cells = 3;
 };
 
+// The series a run's frames carry beside the bodies' own (docs/output.md): the PCMM elements and
+// the particle contact network are several times a particle frame, so they are off by default;
+// the point-edge springs are a line per live contact, and on.
+struct OutputSpec {
+  bool elements = false, contacts = false, springs = true;
+};
+
 struct Scene {
   std::string name, file;
   std::map<std::string, Material> materials;
@@ -147,6 +154,7 @@ struct Scene {
   std::vector<ChargeSpec> charges;
   int monitor_samples = 2000;  // rows of monitors.csv over the run, at most
   int frames = 20;             // VTK frames over the run
+  OutputSpec output;
   nlohmann::json resolved;     // every value used, defaults included
 };
 
