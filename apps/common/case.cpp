@@ -287,6 +287,7 @@ void CaseRun::run() {
   const double sample_dt = t_end_ / scene_.monitor_samples;
   const double frame_dt = scene_.frames > 0 ? t_end_ / scene_.frames : 0;
   double next_sample = sample_dt, next_frame = frame_dt;
+  monitors_->stream_csv(opt_.out + "/monitors.csv");
   monitors_->sample(0.0);
   if (scene_.frames > 0) write_frame(0.0);
   scheduler_.add_observer([&](const StepInfo& s, const RunResult& r) {
@@ -327,7 +328,6 @@ void CaseRun::run() {
   result_ = scheduler_.run(rc);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  monitors_->write_csv(opt_.out + "/monitors.csv");
   if (monitors_->has_profile()) monitors_->write_profile_csv(opt_.out + "/profile.csv");
   const EnergyLedger l = scheduler_.ledger();
   long elements = blocks_.num_elements() + (particles_ ? particles_->elements().size() : 0);

@@ -100,6 +100,7 @@ void Monitors::sample(double t) {
   std::vector<double> row{t};
   const std::vector<double> v = values();
   row.insert(row.end(), v.begin(), v.end());
+  if (csv_.is_open()) csv_.add(row);
   rows_.push_back(std::move(row));
 }
 
@@ -127,15 +128,9 @@ std::vector<double> Monitors::series(const std::string& column) const {
   throw std::invalid_argument("no monitor column '" + column + "'");
 }
 
-void Monitors::write_csv(const std::string& path) const {
-  std::ofstream out(path);
-  out.precision(10);
-  for (std::size_t c = 0; c < columns_.size(); ++c) out << (c ? "," : "") << columns_[c];
-  out << "\n";
-  for (const auto& r : rows_) {
-    for (std::size_t c = 0; c < r.size(); ++c) out << (c ? "," : "") << r[c];
-    out << "\n";
-  }
+void Monitors::stream_csv(const std::string& path) {
+  csv_ = CsvRows(path, columns_);
+  for (const auto& r : rows_) csv_.add(r);
 }
 
 std::vector<ProfileRow> BlockMonitors::profile() const {

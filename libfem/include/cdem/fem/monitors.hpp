@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cdem/fem/block_solver.hpp"
+#include "cdem/fem/csv_rows.hpp"
 #include "cdem/fem/scene.hpp"
 
 namespace cdem {
@@ -37,7 +38,9 @@ class Monitors {
   const std::vector<std::string>& columns() const { return columns_; }
   const std::vector<std::vector<double>>& rows() const { return rows_; }
   std::vector<double> series(const std::string& column) const;  // throws if there is no such column
-  void write_csv(const std::string& path) const;
+  // Writes the columns and the rows so far to `path` (monitors.csv), and every later sample as it
+  // is taken (csv_rows.hpp), so that a killed run keeps its rows.
+  void stream_csv(const std::string& path);
   // The vertical line profile at the current state (ProfileSpec), if the scene asks for one.
   virtual std::vector<ProfileRow> profile() const = 0;
   bool has_profile() const { return profile_.enabled; }
@@ -52,6 +55,7 @@ class Monitors {
 
  private:
   std::vector<std::vector<double>> rows_;
+  CsvRows csv_;
 };
 
 class BlockMonitors final : public Monitors {
