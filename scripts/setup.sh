@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 ./scripts/install-packages.sh setup build-essential cmake pkg-config \
   libeigen3-dev libsuitesparse-dev libcgal-dev libvtk9-dev nlohmann-json3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-jsonschema
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build.log 2>&1 || { cat build.log; exit 1; }
 cmake --build build -j"$(nproc)" >> build.log 2>&1 || { tail -50 build.log; exit 1; }

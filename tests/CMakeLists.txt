@@ -11,3 +11,26 @@ gtest_discover_tests(cdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVI
 # The case tests run the case executables, as a user would, and read their summary.json.
 add_dependencies(cdem_tests cdem_run gravity_column wave_bar uniaxial_compression blade_soil water_blocks contact_burst)
 target_compile_definitions(cdem_tests PRIVATE CDEM_APPS_DIR="$<TARGET_FILE_DIR:wave_bar>")
+
+# The scene files against their JSON Schema (docs/scene.schema.json, docs/scenes.md), through
+# scripts/validate_scenes.py with Debian's python3-jsonschema: every scene valid, and a copy of each
+# with an unknown key in any of its objects invalid (the schema is as strict as the reader).
+find_package(Python3 COMPONENTS Interpreter)
+set(CDEM_SCHEMA_PYTHON_OK FALSE)
+if(Python3_Interpreter_FOUND)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import jsonschema.validators"
+                  RESULT_VARIABLE CDEM_JSONSCHEMA_RC OUTPUT_QUIET ERROR_QUIET)
+  if(CDEM_JSONSCHEMA_RC EQUAL 0)
+    set(CDEM_SCHEMA_PYTHON_OK TRUE)
+  endif()
+endif()
+if(CDEM_SCHEMA_PYTHON_OK)
+  file(GLOB CDEM_SCENES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.json)
+  add_test(NAME SceneSchema.ScenesAreValid
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/validate_scenes.py ${CDEM_SCENES})
+  add_test(NAME SceneSchema.UnknownKeysAreRejected
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/validate_scenes.py --mutate ${CDEM_SCENES})
+else()
+  message(WARNING "python3 with the jsonschema module (Debian: python3-jsonschema) not found: "
+                  "the SceneSchema tests are not registered")
+endif()
