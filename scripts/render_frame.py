@@ -1,10 +1,15 @@
 #!/usr/bin/python3
-"""Draw one output frame (a .vtu, or a frame of a .pvd series) as a coloured 2D mesh picture.
+"""Draw one output frame (a .vtu, or a frame of a .pvd series) as a coloured 2D picture.
 
 Usage:
     /usr/bin/python3 scripts/render_frame.py FRAME.vtu|SERIES.pvd FIELD OUT.png
         [--frame K] [--cell] [--scale S] [--title T] [--units-scale U --units LABEL]
         [--cmap NAME] [--clim a b] [--xlim a b] [--ylim a b] [--edges auto|on|off]
+        [--over FRAME.vtu|SERIES.pvd ...]
+
+Every series of docs/output.md draws: triangles (blocks, PCMM elements) are filled, vertices
+(particles) are discs of their `radius` point array (dots without one), lines (the contact network,
+the point-edge springs) are segments, each coloured by FIELD.
 
 Reads the file with VTK's own XML reader (vtkXMLUnstructuredGridReader), so a picture also
 shows that VTK, hence ParaView, reads the output; draws with matplotlib's Agg backend
@@ -31,6 +36,9 @@ FIELD                   a point array (default) or, with --cell, a cell array. A
 --xlim a b, --ylim a b  zoom to this window (metres); the figure's shape follows the window.
 --edges auto|on|off     draw the element edges (thin); auto: only when at most 20000 triangles
                         are in view.
+--over FILE             draw another series' cells on top, uncoloured (thin dark lines: its
+                        segments and its triangles' edges), at the same frame index (a .pvd) or
+                        as given (a .vtu); e.g. the springs over the particles. Repeatable.
 
 Exit status: 0 when the PNG was written; 1 when the file, the frame or the field is missing or
 unreadable (the available arrays are listed); 2 on bad usage.
@@ -71,6 +79,7 @@ CATEGORY_COLOURS = ["#d9d9d9", "#d62728", "#1f77b4", "#ff7f0e", "#9467bd", "#2ca
                     "#8c564b", "#e377c2"]
 
 # VTK cell type -> the corner nodes, in order around the cell, used to draw it.
+VTK_VERTEX, VTK_POLY_VERTEX, VTK_LINE, VTK_POLY_LINE = 1, 2, 3, 4
 VTK_TRIANGLE, VTK_POLYGON, VTK_PIXEL, VTK_QUAD = 5, 7, 8, 9
 VTK_QUADRATIC_TRIANGLE, VTK_QUADRATIC_QUAD = 22, 23
 VTK_BIQUADRATIC_QUAD, VTK_BIQUADRATIC_TRIANGLE = 28, 34
@@ -180,6 +189,8 @@ def triangles(grid):
     ids = np.arange(n)
     for ctype in np.unique(types):
         sel = ids[types == ctype]
+        if int(ctype) in (VTK_VERTEX, VTK_LINE):  # drawn by points_and_lines
+            continue
         if int(ctype) not in corners:
             skipped.add(int(ctype))
             continue
@@ -204,12 +215,26 @@ def triangles(grid):
     return np.concatenate(tris), np.concatenate(owner), np.unique(e, axis=0), skipped
 
 
+def points_and_lines(grid):
+    """(vertex point ids (v,), owning cell of each (v,), line point ids (l, 2), owning cell of
+    each line (l,)) of the grid's VTK_VERTEX and VTK_LINE cells."""
+    types = vnp.vtk_to_numpy(grid.GetCellTypesArray()).astype(int)
+    cells = grid.GetCells()
+    offsets = vnp.vtk_to_numpy(cells.GetOffsetsArray()).astype(np.int64)
+    conn = vnp.vtk_to_numpy(cells.GetConnectivityArray()).astype(np.int64)
+    ids = np.arange(len(types))
+    v = ids[types == VTK_VERTEX]
+    ln = ids[types == VTK_LINE]
+    return conn[offsets[v]], v, conn[offsets[ln][:, None] + np.arange(2)[None, :]], ln
+
+
 class Frame:
     """The parts of one frame merged: points, triangles, point and cell arrays."""
 
     def __init__(self, files):
         self.files = files
         pts, tris, owner, edges, parts = [], [], [], [], []
+        verts, vert_owner, lines, line_owner = [], [], [], []
         npt = ncell = 0
         self.point_data, self.cell_data = {}, {}
         pdatas, cdatas = [], []
@@ -219,6 +244,11 @@ class Frame:
             p = vnp.vtk_to_numpy(g.GetPoints().GetData()).astype(float)
             t, o, e, sk = triangles(g)
             skipped |= sk
+            v, vo, ln, lo = points_and_lines(g)
+            verts.append(v + npt)
+            vert_owner.append(vo + ncell)
+            lines.append(ln + npt)
+            line_owner.append(lo + ncell)
             pts.append(p)
             tris.append(t + npt)
             owner.append(o + ncell)
@@ -229,16 +259,18 @@ class Frame:
             npt += g.GetNumberOfPoints()
             ncell += g.GetNumberOfCells()
         if skipped:
-            warn(f"cells of VTK type(s) {sorted(skipped)} are not 2D faces; not drawn")
+            warn(f"cells of VTK type(s) {sorted(skipped)} are not drawn")
         self.points = np.concatenate(pts)
         self.tris = np.concatenate(tris)
         self.owner = np.concatenate(owner)
         self.edges = np.concatenate(edges)
+        self.verts, self.vert_owner = np.concatenate(verts), np.concatenate(vert_owner)
+        self.lines, self.line_owner = np.concatenate(lines), np.concatenate(line_owner)
         self.npoints, self.ncells = npt, ncell
         self.point_data = merge(pdatas, [p[0] for p in parts])
         self.cell_data = merge(cdatas, [p[1] for p in parts])
-        if len(self.tris) == 0:
-            raise Failure(f"{', '.join(files)}: no 2D cells (triangles, quads, polygons) to draw")
+        if len(self.tris) + len(self.verts) + len(self.lines) == 0:
+            raise Failure(f"{', '.join(files)}: no cells to draw")
 
 
 def merge(dicts, counts):
@@ -345,6 +377,26 @@ def discrete_levels(v):
     return u if len(u) <= 12 else None
 
 
+def frame_files(path, k):
+    """(files, time, description) of frame k of a .pvd, or of a .vtu itself."""
+    if not os.path.isfile(path):
+        raise Failure(f"no such file: {path}")
+    if path.lower().endswith(".pvd"):
+        frames = read_pvd(path)
+        if not -len(frames) <= k < len(frames):
+            raise Failure(f"{path} has {len(frames)} frame(s) (0..{len(frames) - 1}); "
+                          f"no frame {k}")
+        k %= len(frames)
+        t, files = frames[k]
+        where = f"frame {k}/{len(frames) - 1}"
+    else:
+        files, t, where = [path], time_from_sibling_pvd(path), None
+    for f in files:
+        if not os.path.isfile(f):
+            raise Failure(f"{path} lists {f}, which does not exist")
+    return files, t, where
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(
         prog=PROG, description="Draw one output frame (.vtu or a .pvd frame) as a 2D picture.",
@@ -368,6 +420,8 @@ def main(argv=None):
     ap.add_argument("--ylim", type=float, nargs=2, metavar=("A", "B"), default=None)
     ap.add_argument("--edges", choices=("auto", "on", "off"), default="auto",
                     help=f"element edges (auto: when <= {EDGE_AUTO_MAX} triangles in view)")
+    ap.add_argument("--over", action="append", default=[], metavar="FILE",
+                    help="another .vtu or .pvd whose cells are drawn on top as thin lines (repeatable)")
     ap.add_argument("--dpi", type=int, default=130)
     args = ap.parse_args(argv)
 
@@ -378,26 +432,13 @@ def main(argv=None):
             ap.error(f"{name} needs a < b")
 
     # ---- which file(s), which time
-    path = args.input
-    if not os.path.isfile(path):
-        raise Failure(f"no such file: {path}")
-    if path.lower().endswith(".pvd"):
-        frames = read_pvd(path)
-        k = args.frame
-        if not -len(frames) <= k < len(frames):
-            raise Failure(f"{path} has {len(frames)} frame(s) (0..{len(frames) - 1}); "
-                          f"no frame {k}")
-        k %= len(frames)
-        t, files = frames[k]
-        where = f"frame {k}/{len(frames) - 1}"
-    else:
-        if args.frame != -1:
-            warn("--frame applies to a .pvd only; ignored")
-        files, t, where = [path], time_from_sibling_pvd(path), None
-    for f in files:
-        if not os.path.isfile(f):
-            raise Failure(f"{path} lists {f}, which does not exist")
+    if args.frame != -1 and not args.input.lower().endswith(".pvd"):
+        warn("--frame applies to a .pvd only; ignored")
+    files, t, where = frame_files(args.input, args.frame)
     frame = Frame(files)
+    over = [Frame(frame_files(o, args.frame)[0]) for o in args.over]
+    if over and args.scale is not None:
+        warn("--over draws at the current positions, not at the --scale positions")
 
     values, label = pick_field(frame, args.field, args.cell)
     values = values * args.units_scale
@@ -425,7 +466,7 @@ def main(argv=None):
     nbad = int(bad.sum())
     if nbad:
         warn(f"{nbad} triangle(s) with non-finite {label} values are left blank")
-    tri = mtri.Triangulation(xy[:, 0], xy[:, 1], tris)
+    tri = mtri.Triangulation(xy[:, 0], xy[:, 1], tris) if len(tris) else None
     if nbad:
         tri.set_mask(bad)
     finite = values[np.isfinite(values)]
@@ -523,22 +564,52 @@ def main(argv=None):
         ch = 0.85 * ax_h
         cax = fig.add_axes([(left + ax_w + cb_gap) / fig_w, (bottom + 0.5 * (ax_h - ch)) / fig_h,
                             cb_w / fig_w, ch / fig_h])
-    if args.cell:
-        pc = ax.tripcolor(tri, facecolors=np.where(bad, 0.0, tvals), cmap=cmap, norm=norm,
-                          edgecolors="none", rasterized=True)
-    else:
-        pc = ax.tripcolor(tri, np.where(np.isfinite(values), values, 0.0), cmap=cmap, norm=norm,
-                          shading="gouraud", rasterized=True)
-    cx, cy = xy[tris, 0].mean(axis=1), xy[tris, 1].mean(axis=1)
-    in_view = (cx >= x0) & (cx <= x1) & (cy >= y0) & (cy <= y1)
-    n_view = int(in_view.sum())
-    if args.edges == "on" or (args.edges == "auto" and n_view <= EDGE_AUTO_MAX):
-        # Thinner and fainter as the edges get denser on the page.
-        density = n_view / max(ax_w * ax_h, 1e-6)  # triangles per square inch
-        lw = 0.1 if density > 400 else 0.2 if density > 60 else 0.3
+    pc = None
+    if len(tris):
+        if args.cell:
+            pc = ax.tripcolor(tri, facecolors=np.where(bad, 0.0, tvals), cmap=cmap, norm=norm,
+                              edgecolors="none", rasterized=True)
+        else:
+            pc = ax.tripcolor(tri, np.where(np.isfinite(values), values, 0.0), cmap=cmap, norm=norm,
+                              shading="gouraud", rasterized=True)
+        cx, cy = xy[tris, 0].mean(axis=1), xy[tris, 1].mean(axis=1)
+        in_view = (cx >= x0) & (cx <= x1) & (cy >= y0) & (cy <= y1)
+        n_view = int(in_view.sum())
+        if args.edges == "on" or (args.edges == "auto" and n_view <= EDGE_AUTO_MAX):
+            # Thinner and fainter as the edges get denser on the page.
+            density = n_view / max(ax_w * ax_h, 1e-6)  # triangles per square inch
+            lw = 0.1 if density > 400 else 0.2 if density > 60 else 0.3
+            ax.add_collection(matplotlib.collections.LineCollection(
+                xy[frame.edges], colors="k", linewidths=lw, alpha=0.3 if density > 60 else 0.4))
+    if len(frame.lines):
+        # A cell field colours its segment; a point field the segment's mean of its two ends.
+        lv = values[frame.line_owner] if args.cell else values[frame.lines].mean(axis=1)
+        lw = 0.4 if len(frame.lines) > 5000 else 0.8
+        lc = matplotlib.collections.LineCollection(xy[frame.lines], cmap=cmap, norm=norm, linewidths=lw)
+        lc.set_array(np.where(np.isfinite(lv), lv, np.nan))
+        ax.add_collection(lc)
+        pc = pc or lc
+    if len(frame.verts):
+        vv = values[frame.vert_owner] if args.cell else values[frame.verts]
+        vv = np.where(np.isfinite(vv), vv, np.nan)
+        radius = frame.point_data.get("radius")
+        if radius is not None:  # discs at their size on the page (units="xy": data units)
+            d = 2 * radius[frame.verts, 0]
+            ec = matplotlib.collections.EllipseCollection(
+                d, d, np.zeros_like(d), units="xy", offsets=xy[frame.verts],
+                offset_transform=ax.transData, cmap=cmap, norm=norm, rasterized=True)
+            ec.set_array(vv)
+            ax.add_collection(ec)
+            pc = pc or ec
+        else:
+            pc = pc or ax.scatter(xy[frame.verts, 0], xy[frame.verts, 1], c=vv, s=2, cmap=cmap, norm=norm,
+                                  linewidths=0, rasterized=True)
+    for o in over:  # other series on top: their segments and triangle edges, thin and dark
+        oxy = o.points[:, :2]
+        segs = [oxy[o.lines], oxy[o.edges]]
         ax.add_collection(matplotlib.collections.LineCollection(
-            xy[frame.edges], colors="k", linewidths=lw, alpha=0.3 if density > 60 else 0.4))
-    if ref_xy is not None:
+            np.concatenate(segs), colors="k", linewidths=0.3, alpha=0.6))
+    if ref_xy is not None and len(tris):
         segs = ref_xy[boundary_edges(tris)]
         ax.add_collection(matplotlib.collections.LineCollection(
             segs, colors="0.3", linewidths=0.7, linestyles=(0, (3, 2)),
