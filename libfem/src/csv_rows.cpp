@@ -7,7 +7,6 @@ namespace cdem {
 
 CsvRows::CsvRows(const std::string& path, const std::vector<std::string>& columns)
     : path_(path), columns_(columns.size()), out_(path, std::ios::trunc) {
-  out_.precision(10);
   for (std::size_t c = 0; c < columns.size(); ++c) out_ << (c ? "," : "") << columns[c];
   out_ << "\n" << std::flush;
   if (!out_) throw std::runtime_error(path + ": cannot write the file");
