@@ -129,8 +129,9 @@ struct ChargeSpec {
 };
 
 // The series a run's frames carry beside the bodies' own (docs/output.md): the PCMM elements and
-// the particle contact network are several times a particle frame, so they are off by default;
-// the point-edge springs are a line per live contact, and on.
+// the particle contact network each add per particle body a frame about as large as its particle
+// frame or larger, so they are off by default; the point-edge springs are a line per live contact,
+// and on.
 struct OutputSpec {
   bool elements = false, contacts = false, springs = true;
 };
