@@ -11,11 +11,14 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "cdem/coupling/spring_output.hpp"
 #include "cdem/fem/block_builder.hpp"
 #include "cdem/fem/block_output.hpp"
 #include "cdem/fem/errors.hpp"
 #include "cdem/fem/parallel.hpp"
 #include "cdem/fem/vtk_io.hpp"
+#include "cdem/pcmm/contact_output.hpp"
+#include "cdem/pcmm/element_output.hpp"
 #include "cdem/pcmm/particle_builder.hpp"
 #include "cdem/pcmm/particle_monitors.hpp"
 #include "cdem/pcmm/validator.hpp"
@@ -232,22 +235,33 @@ void CaseRun::run() {
   rc.t_end = t_end_;
   rc.progress = progress_mode();
 
-  // One series per body kind: the particle model, the blocks, and each particle set.
+  // One series per body kind: the blocks, the particle model, and each particle set; and as the
+  // scene's "output" asks, each particle body's elements and contact network and each contact
+  // relation's springs (docs/output.md).
   struct Series {
     std::string stem;
     std::function<void(const std::string&)> write;
     PvdSeries pvd;
   };
   std::vector<Series> series;
-  if (particles_) series.push_back({"particles", [&](const std::string& f) { pcmm::write_particle_frame(f, *particles_); },
-                                    PvdSeries(opt_.out + "/particles.pvd")});
-  if (blocks_.num_nodes() > 0)
-    series.push_back({"blocks", [&](const std::string& f) { write_block_frame(f, blocks_); }, PvdSeries(opt_.out + "/blocks.pvd")});
-  for (std::size_t k = 0; k < sets_.size(); ++k) {
-    const std::string stem = "particles_" + scene_.particle_sets[k].name;
-    const pcmm::ParticleSolver* ps = sets_[k].get();
-    series.push_back({stem, [ps](const std::string& f) { pcmm::write_particle_frame(f, *ps); }, PvdSeries(opt_.out + "/" + stem + ".pvd")});
-  }
+  auto add_series = [&](const std::string& stem, std::function<void(const std::string&)> write) {
+    series.push_back({stem, std::move(write), PvdSeries(opt_.out + "/" + stem + ".pvd")});
+  };
+  auto add_particles = [&](const std::string& suffix, const pcmm::ParticleSolver* ps) {
+    add_series("particles" + suffix, [ps](const std::string& f) { pcmm::write_particle_frame(f, *ps); });
+    if (scene_.output.elements)
+      add_series("elements" + suffix, [ps](const std::string& f) { pcmm::write_element_frame(f, *ps); });
+    if (scene_.output.contacts)
+      add_series("contacts" + suffix, [ps](const std::string& f) { pcmm::write_contact_frame(f, *ps); });
+  };
+  if (particles_) add_particles("", particles_.get());
+  if (blocks_.num_nodes() > 0) add_series("blocks", [&](const std::string& f) { write_block_frame(f, blocks_); });
+  for (std::size_t k = 0; k < sets_.size(); ++k) add_particles("_" + scene_.particle_sets[k].name, sets_[k].get());
+  if (scene_.output.springs)
+    for (std::size_t k = 0; k < contacts_.size(); ++k) {
+      const coupling::PointEdgeContacts* cs = contacts_[k].get();
+      add_series("springs_" + scene_.contacts[k].name, [cs](const std::string& f) { coupling::write_spring_frame(f, *cs); });
+    }
   int frame = 0;
   auto write_frame = [&](double t) {
     for (Series& s : series) {
@@ -261,6 +275,7 @@ void CaseRun::run() {
   const double sample_dt = t_end_ / scene_.monitor_samples;
   const double frame_dt = scene_.frames > 0 ? t_end_ / scene_.frames : 0;
   double next_sample = sample_dt, next_frame = frame_dt;
+  monitors_->stream_csv(opt_.out + "/monitors.csv");
   monitors_->sample(0.0);
   if (scene_.frames > 0) write_frame(0.0);
   scheduler_.add_observer([&](const StepInfo& s, const RunResult& r) {
@@ -304,7 +319,6 @@ void CaseRun::run() {
   const auto t1 = std::chrono::steady_clock::now();
   const double wall = std::chrono::duration<double>(t1 - t0).count();
 
-  monitors_->write_csv(opt_.out + "/monitors.csv");
   if (monitors_->has_profile()) monitors_->write_profile_csv(opt_.out + "/profile.csv");
   const EnergyLedger l = scheduler_.ledger();
   long elements = blocks_.num_elements() + (particles_ ? particles_->elements().size() : 0);
