@@ -37,6 +37,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy)
 find_package(CGAL REQUIRED)
+# Checkpoints (libfem checkpoint.hpp): HDF5's C library, the serial build, through its pkg-config
+# file (FindHDF5 needs the C language enabled; hdf5.pc may name the MPI build).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
 if(CDEM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   find_package(benchmark QUIET)

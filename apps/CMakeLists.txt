@@ -1,5 +1,5 @@
 # Case executables: each a short recipe over the shared case runner.
-add_library(cdem_case STATIC common/case.cpp)
+add_library(cdem_case STATIC common/case.cpp common/restart.cpp)
 target_include_directories(cdem_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(cdem_case PUBLIC cdem::fem cdem::pcmm cdem::coupling)
 

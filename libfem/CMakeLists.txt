@@ -8,7 +8,7 @@ target_include_directories(cdem_fem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOU
 set_target_properties(cdem_fem PROPERTIES EXPORT_NAME fem)
 target_link_libraries(cdem_fem
   PUBLIC OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
-  PRIVATE Eigen3::Eigen SuiteSparse::CHOLMOD ${VTK_LIBRARIES})
+  PRIVATE Eigen3::Eigen SuiteSparse::CHOLMOD PkgConfig::HDF5 ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS cdem_fem MODULES ${VTK_LIBRARIES})
 # GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's AVX-512 reductions (its own
 # intrinsics header, _mm256_undefined_pd); silence it for the one file that uses Eigen.

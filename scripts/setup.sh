@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 ./scripts/install-packages.sh setup build-essential cmake pkg-config \
-  libeigen3-dev libsuitesparse-dev libcgal-dev libvtk9-dev nlohmann-json3-dev \
+  libeigen3-dev libsuitesparse-dev libcgal-dev libvtk9-dev nlohmann-json3-dev libhdf5-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   python3 python3-matplotlib python3-numpy
 

@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 
 # GCC 12's own sanitizer runtimes (the compiler of the normal build, and its libgomp).
 ./scripts/install-packages.sh test-sanitizers build-essential cmake pkg-config libasan8 libubsan1 \
-  libeigen3-dev libsuitesparse-dev libcgal-dev libvtk9-dev nlohmann-json3-dev libgtest-dev libgmock-dev
+  libeigen3-dev libsuitesparse-dev libcgal-dev libvtk9-dev nlohmann-json3-dev libhdf5-dev libgtest-dev libgmock-dev
 
 jobs=${CDEM_JOBS:-$(nproc)}
 mkdir -p build-asan

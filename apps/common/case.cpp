@@ -18,6 +18,7 @@
 #include "cdem/pcmm/particle_builder.hpp"
 #include "cdem/pcmm/particle_monitors.hpp"
 #include "cdem/pcmm/validator.hpp"
+#include "restart.hpp"
 
 namespace fs = std::filesystem;
 
@@ -69,18 +70,22 @@ CaseOptions parse_case_options(const std::string& name, int argc, char** argv, c
       o.t_end = std::strtod(v.c_str(), &end);
       if (v.empty() || *end || !(o.t_end > 0)) throw InputError("option --t-end must be a time > 0 (s), got '" + v + "'");
     }
+    else if (a == "--checkpoint-every") o.checkpoint_every = to_int(a, need(i), 1, 2000000000);
+    else if (a == "--restart") o.restart = need(i);
     else if (a == "--quick") o.quick = true;
     else if (a == "--no-plot") o.plot = false;
     else if (a == "--validate") o.validate = true;
     else if (a == "--help" || a == "-h") {
       std::cout << "usage: " << name
-                << " [--out DIR] [--scene FILE] [--model fem|regular|cross|random] [--level K] [--threads N] [--t-end T] [--quick] [--no-plot] [--validate]\n"
+                << " [--out DIR] [--scene FILE] [--model fem|regular|cross|random] [--level K] [--threads N] [--t-end T] [--checkpoint-every N] [--restart FILE] [--quick] [--no-plot] [--validate]\n"
                    "  --out DIR     output folder (default out/" << name << ")\n"
                    "  --scene FILE  scene file (default scenes/" << scene_name << ".json)\n"
                    "  --model NAME  fem (blocks), or a PCMM particle model of the scene's \"models\"\n"
                    "  --level K     refinement: each level halves the cell size (default 0)\n"
                    "  --threads N   OpenMP threads\n"
                    "  --t-end T     stop at T (s) instead of the scene's time.t_end\n"
+                   "  --checkpoint-every N  write DIR/checkpoint_<step>.h5 every N steps (the last two are kept)\n"
+                   "  --restart FILE  continue a run of the same scene from a checkpoint\n"
                    "  --quick       a short run (the scene's time.quick_t_end), for CI\n"
                    "  --no-plot     do not draw the PNG\n"
                    "  --validate    check a particle model's elements with CGAL at the start and the end\n"
@@ -273,8 +278,40 @@ void CaseRun::run() {
   const double sample_dt = t_end_ / scene_.monitor_samples;
   const double frame_dt = scene_.frames > 0 ? t_end_ / scene_.frames : 0;
   double next_sample = sample_dt, next_frame = frame_dt;
-  monitors_->sample(0.0);
-  if (scene_.frames > 0) write_frame(0.0);
+  // Checkpoints (restart.hpp): the scheduler's state, then the case's own.
+  const nlohmann::json identity = scene_identity(resolved);
+  rc.checkpoint_every = opt_.checkpoint_every;
+  rc.checkpoint_state = [&](CheckpointWriter& w) {
+    w.set_scene(identity);
+    CheckpointArchive::Scope scope(w, "case");
+    w("frame", frame), w("next_sample", next_sample), w("next_frame", next_frame);
+    CheckpointArchive::Scope monitors(w, "monitors");
+    monitors_->save(w);
+    for (const Series& s : series) {
+      CheckpointArchive::Scope f(w, "frames " + s.stem);
+      PvdSeries::fields(w, s.pvd);
+    }
+  };
+  rc.checkpoint_write = [&](const CheckpointWriter& w) { return write_checkpoint(w, opt_.out); };
+  rc.stop = &interrupt_signal();
+  catch_interrupts();
+  if (!opt_.restart.empty()) {
+    CheckpointReader rd(opt_.restart);
+    rd.check_scene(identity);
+    scheduler_.load(rd);
+    CheckpointArchive::Scope scope(rd, "case");
+    rd("frame", frame), rd("next_sample", next_sample), rd("next_frame", next_frame);
+    CheckpointArchive::Scope monitors(rd, "monitors");
+    monitors_->load(rd);
+    for (Series& s : series) {
+      CheckpointArchive::Scope f(rd, "frames " + s.stem);
+      PvdSeries::fields(rd, s.pvd);
+    }
+    std::cout << "restarted from " << opt_.restart << " at step " << rd.step() << " (t = " << rd.t() << " s)\n";
+  } else {
+    monitors_->sample(0.0);
+    if (scene_.frames > 0) write_frame(0.0);
+  }
   scheduler_.add_observer([&](const StepInfo& s, const RunResult& r) {
     const bool last = s.t >= t_end_ * (1 - 1e-12) || r.reached_equilibrium ||
                       (rc.max_steps >= 0 && r.steps >= rc.max_steps);
@@ -360,7 +397,19 @@ void CaseRun::run() {
         {"balance_error", l.balance_error}}},
       {"errors", nlohmann::json::object()},
       {"values", nlohmann::json::object()},
+      {"interrupted", result_.interrupted},
   };
+  if (!opt_.restart.empty()) summary_["restarted_from"] = opt_.restart;
+  if (result_.interrupted) {
+    // Stopped by a signal (restart.hpp): what was computed is kept, and the case's comparisons,
+    // which need the whole run, are not made.
+    summary_["checkpoint"] = result_.checkpoint;
+    std::ofstream(opt_.out + "/summary.json") << summary_.dump(2) << "\n";
+    throw Interrupted("stopped by signal " + std::to_string(interrupt_signal().load()) + " at step " +
+                          std::to_string(result_.steps) + " (t = " + std::to_string(result_.t) + " s); the state is in " +
+                          result_.checkpoint + ": continue with --restart " + result_.checkpoint,
+                      interrupt_signal().load());
+  }
   validate("end");
   if (!validation.empty()) {
     summary_["validation"] = validation;
@@ -398,6 +447,9 @@ int case_main(const std::function<void()>& body) {
   } catch (const InstabilityError& e) {
     std::cerr << "run stopped: " << e.what() << "\n";
     return 3;
+  } catch (const Interrupted& e) {
+    std::cerr << "interrupted: " << e.what() << "\n";
+    return 128 + e.signal;
   }
 }
 

@@ -27,6 +27,8 @@ struct CaseOptions {
   bool plot = true;    // --no-plot skips the PNG
   bool validate = false;  // --validate: check a particle model's element system with CGAL, at the start and the end
   double t_end = 0;    // --t-end T: stop at T instead of the scene's time.t_end (0: the scene's)
+  long checkpoint_every = 0;  // --checkpoint-every N: a checkpoint every N steps (restart.hpp)
+  std::string restart;        // --restart FILE: continue from a checkpoint
 };
 
 // Parses the common options; prints usage (the common options, then `own_options`, the case's own
@@ -66,6 +68,7 @@ class CaseRun {
   // Called after every step, after the monitors and frames (a case's own histories).
   void add_observer(Scheduler::Observer o) { scheduler_.add_observer(std::move(o)); }
   const Monitors& monitors() const { return *monitors_; }
+  const Scheduler& scheduler() const { return scheduler_; }
   const RunResult& result() const { return result_; }
   const nlohmann::json& summary() const { return summary_; }
   double t_end() const { return t_end_; }
@@ -85,7 +88,7 @@ class CaseRun {
 };
 
 // Runs `body` and turns the two kinds of failure into a message and an exit code:
-// 2 for bad input, 3 for a run that went unstable.
+// 2 for bad input, 3 for a run that went unstable; a run a signal stopped exits with 128 + it.
 int case_main(const std::function<void()>& body);
 
 // Relative L2 error of `a` against `b`: ||a - b|| / ||b||.

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "cdem/coupling/point_edge.hpp"
+#include "cdem/fem/checkpoint.hpp"
 #include "cdem/fem/errors.hpp"
 #include "cdem/fem/parallel.hpp"
 
@@ -410,6 +412,57 @@ std::array<double, 2> PointEdgeContacts::wall_force(const std::string& wall) con
       for (int n : {edge_a_[e], edge_b_[e]})
         f[0] += wall_f_[2 * node_idx_[n]], f[1] += wall_f_[2 * node_idx_[n] + 1];
   return f;
+}
+
+template <class A, class S>
+void PointEdgeContacts::fields(A& a, S& s) {
+  a("first", s.first_), a("slip", s.slip_), a("wall_force", s.wall_f_);
+  a("points/x", s.px_), a("points/v", s.pv_), a("nodes/x", s.nx_), a("nodes/v", s.nv_);
+  {
+    typename A::Scope scope(a, "candidates");
+    EdgeCandidates::fields(a, s.cand_);
+  }
+  // The contacts, one array per member (a struct's padding is not state).
+  typename A::Scope scope(a, "contacts");
+  const std::size_t n = s.contacts_.size();
+  std::vector<int> point(n), edge(n);
+  std::vector<char> at_vertex(n), broken(n);
+  std::vector<std::array<double, 9>> value(n);  // wi, wj, nx, ny, d, fn, fs, fx, fy
+  for (std::size_t k = 0; k < n; ++k) {
+    const PointEdgeContact& c = s.contacts_[k];
+    point[k] = c.point, edge[k] = c.edge, at_vertex[k] = c.at_vertex, broken[k] = c.spring.broken;
+    value[k] = {c.wi, c.wj, c.nx, c.ny, c.d, c.spring.fn, c.spring.fs, c.fx, c.fy};
+  }
+  a("point", point), a("edge", edge), a("at_vertex", at_vertex), a("broken", broken);
+  a("wi_wj_nx_ny_d_fn_fs_fx_fy", value);
+  if constexpr (!std::is_const_v<S>) {
+    if (edge.size() != point.size() || at_vertex.size() != point.size() || broken.size() != point.size() ||
+        value.size() != point.size())
+      throw InputError("checkpoint: the arrays of " + s.name() + " differ in length");
+    s.contacts_.resize(point.size());
+    for (std::size_t k = 0; k < point.size(); ++k) {
+      PointEdgeContact& c = s.contacts_[k];
+      const auto& v = value[k];
+      c.point = point[k], c.edge = edge[k], c.at_vertex = at_vertex[k], c.spring.broken = broken[k];
+      c.wi = v[0], c.wj = v[1], c.nx = v[2], c.ny = v[3], c.d = v[4], c.spring.fn = v[5], c.spring.fs = v[6];
+      c.fx = v[7], c.fy = v[8];
+    }
+  }
+}
+
+void PointEdgeContacts::save(CheckpointWriter& w) const {
+  w("points", num_points()), w("edges", num_edges());
+  fields(w, *this);
+}
+
+void PointEdgeContacts::load(CheckpointReader& r) {
+  int np = 0, ne = 0;
+  r("points", np), r("edges", ne);
+  if (np != num_points() || ne != num_edges())
+    throw InputError("checkpoint '" + r.path() + "' holds " + std::to_string(np) + " points and " + std::to_string(ne) +
+                     " edges in " + name() + "; this run has " + std::to_string(num_points()) + " and " +
+                     std::to_string(num_edges()));
+  fields(r, *this);
 }
 
 }  // namespace cdem::coupling

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "cdem/fem/checkpoint.hpp"
 #include "cdem/fem/constitutive.hpp"
 #include "cdem/fem/cst_kernel.hpp"
 #include "cdem/fem/energy.hpp"
@@ -368,6 +369,39 @@ void BlockSolver::add_energy(EnergyLedger& l) const {
   for (double w : plastic_work_) l.plastic += w;
   for (const JwlBlock& j : jwl_) l.explosive += j.work(tri.data(), v.data(), elem_force.data());
   works_.add_to(l);
+}
+
+// The state the next steps read; the rest (reference mesh, masses, boundary conditions, the
+// explosive blocks' reference areas and arrival times) is made again by the set-up.
+template <class A, class S>
+void BlockSolver::fields(A& a, S& s) {
+  a("x", s.x), a("v", s.v);
+  a("f_int", s.f_int), a("f_ext", s.f_ext), a("f_bnd", s.f_bnd), a("f_con", s.f_con), a("reaction", s.reaction_f);
+  a("stress", s.stress), a("plastic_strain", s.plastic_strain), a("region", s.region);
+  a("element_force", s.elem_force);
+  a("plastic_work", s.plastic_work_);
+  a("work/external", s.works_.external), a("work/damping", s.works_.damping);
+  a("work/boundary", s.works_.boundary), a("work/contact", s.works_.contact);
+  for (std::size_t k = 0; k < s.jwl_.size(); ++k) {
+    CheckpointArchive::Scope scope(a, "explosive " + std::to_string(k));
+    JwlBlock::fields(a, s.jwl_[k]);
+  }
+}
+
+void BlockSolver::save(CheckpointWriter& w) const {
+  const int nn = num_nodes(), ne = num_elements(), nj = static_cast<int>(jwl_.size());
+  w("nodes", nn), w("elements", ne), w("explosive_blocks", nj);
+  fields(w, *this);
+}
+
+void BlockSolver::load(CheckpointReader& r) {
+  int nn = 0, ne = 0, nj = 0;
+  r("nodes", nn), r("elements", ne), r("explosive_blocks", nj);
+  if (nn != num_nodes() || ne != num_elements() || nj != static_cast<int>(jwl_.size()))
+    throw InputError("checkpoint '" + r.path() + "' holds " + std::to_string(nn) + " block nodes and " +
+                     std::to_string(ne) + " elements; this run has " + std::to_string(num_nodes()) + " and " +
+                     std::to_string(num_elements()));
+  fields(r, *this);
 }
 
 ForceBalance BlockSolver::force_balance() const {

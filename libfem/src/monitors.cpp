@@ -4,6 +4,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "cdem/fem/checkpoint.hpp"
 #include "cdem/fem/cst_kernel.hpp"
 #include "cdem/fem/errors.hpp"
 
@@ -101,6 +102,20 @@ void Monitors::sample(double t) {
   const std::vector<double> v = values();
   row.insert(row.end(), v.begin(), v.end());
   rows_.push_back(std::move(row));
+}
+
+void Monitors::save(CheckpointWriter& w) const {
+  w("columns", columns_);
+  w("rows", rows_);
+}
+
+void Monitors::load(CheckpointReader& r) {
+  std::vector<std::string> columns;
+  r("columns", columns);
+  if (columns != columns_)
+    throw InputError("checkpoint '" + r.path() + "' holds " + std::to_string(columns.size()) +
+                     " monitor columns; this run has " + std::to_string(columns_.size()));
+  r("rows", rows_);
 }
 
 std::vector<double> BlockMonitors::values() const {

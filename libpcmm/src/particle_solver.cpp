@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cdem/fem/checkpoint.hpp"
 #include "cdem/fem/constitutive.hpp"
 #include "cdem/fem/cst_kernel.hpp"
 #include "cdem/fem/energy.hpp"
@@ -288,6 +289,85 @@ void ParticleSolver::add_energy(EnergyLedger& l) const {
   l.strain += u;
   l.plastic += plastic_;
   works_.add_to(l);
+}
+
+// Everything the next steps read: the particles' fields and every cache of the topology update
+// and the gather, saved as they are, not made again: several depend on the history of the run
+// (the elements alive, the open gaps, the margins and patches' clocks, the gather's order made
+// when the flow last asked for it, the force groups' numbering), and summation orders follow
+// them. Scratch written before it is read is left out. The set-up (masses, boundary
+// conditions, dashpots) is the scene's.
+template <class A, class S>
+void ParticleSolver::fields(A& a, S& s) {
+  using Scope = typename A::Scope;
+  {
+    Scope scope(a, "particles");
+    a("x", s.p.x), a("v", s.p.v), a("mass", s.p.mass), a("stress", s.p.stress), a("strain", s.p.strain);
+    a("plastic_strain", s.p.plastic_strain);
+  }
+  a("f_int", s.f_int), a("f_ext", s.f_ext), a("f_con", s.f_con), a("f_bnd", s.f_bnd), a("reaction", s.reaction_f);
+  a("even_weight", s.even_weight_), a("overlap_counted", s.overlap_counted_), a("dt_expired", s.dt_expired_);
+  a("ordered_ring", s.ordered_ring_), a("reorders", s.reorders_), a("element_count", s.elem_count_);
+  a("particle_stress_old", s.particle_stress_old_), a("plastic", s.plastic_);
+  a("work/external", s.works_.external), a("work/damping", s.works_.damping);
+  a("work/boundary", s.works_.boundary), a("work/contact", s.works_.contact);
+  {
+    Scope scope(a, "candidates");
+    CandidateList::fields(a, s.cand_);
+  }
+  {
+    Scope scope(a, "contacts");
+    ContactLists::fields(a, s.contacts_);
+  }
+  {
+    Scope scope(a, "touching");
+    ContactLists::fields(a, s.touching_);
+  }
+  {
+    Scope scope(a, "changes");
+    ContactChanges::fields(a, s.changes_);
+  }
+  {
+    Scope scope(a, "travel");
+    Travel::fields(a, s.travel_);
+  }
+  {
+    Scope scope(a, "contact_margins");
+    ContactMargins::fields(a, s.contact_margins_);
+  }
+  {
+    Scope scope(a, "elements");
+    ElementSystem::fields(a, s.elems_);
+  }
+  {
+    Scope scope(a, "groups");
+    ForceGroups::fields(a, s.groups_);
+  }
+  {
+    Scope scope(a, "gather");
+    GroupGather::fields(a, s.gather_);
+  }
+  if (s.charge_) {
+    Scope scope(a, "charge");
+    Charge::fields(a, *s.charge_);
+  }
+}
+
+void ParticleSolver::save(CheckpointWriter& w) const {
+  w("size", size());
+  w("charge", charge_ != nullptr);
+  fields(w, *this);
+}
+
+void ParticleSolver::load(CheckpointReader& r) {
+  int n = 0;
+  bool charge = false;
+  r("size", n), r("charge", charge);
+  if (n != size() || charge != (charge_ != nullptr))
+    throw InputError("checkpoint '" + r.path() + "' holds " + std::to_string(n) + " particles in " + name() +
+                     (charge ? " with" : " without") + " a charge; this run has " + std::to_string(size()) +
+                     (charge_ ? " with" : " without") + " one");
+  fields(r, *this);
 }
 
 ForceBalance ParticleSolver::force_balance() const {

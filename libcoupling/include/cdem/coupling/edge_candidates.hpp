@@ -30,6 +30,11 @@ class EdgeCandidates {
   const std::vector<int>& index() const { return index_; }
   long builds() const { return builds_; }
   long cells() const { return cells_; }  // of the last build's grid
+  // The checkpoint's fields (checkpoint.hpp): the rows and the positions of the last build.
+  template <class A, class S> static void fields(A& a, S& s) {
+    a("start", s.start_), a("index", s.index_), a("cells", s.cells_), a("point_x", s.point_x_);
+    a("node_x", s.node_x_), a("skin", s.skin_), a("builds", s.builds_);
+  }
 
  private:
   std::vector<int> start_, index_;

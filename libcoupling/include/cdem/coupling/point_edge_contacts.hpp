@@ -74,6 +74,10 @@ class PointEdgeContacts final : public Solver {
   void clear_forces() override {}
   void contact_forces(const StepInfo& s) override;
   void integrate(const StepInfo&) override {}
+  // The contacts with their springs' history, the candidates, the slip work and the forces on
+  // the walls.
+  void save(CheckpointWriter& w) const override;
+  void load(CheckpointReader& r) override;
 
   // --- queries ---
   const ContactLaw& law() const { return law_; }
@@ -130,6 +134,7 @@ class PointEdgeContacts final : public Solver {
   EdgeCandidates cand_;
   std::vector<PointEdgeContact> contacts_;
   double slip_ = 0;
+  template <class A, class S> static void fields(A& a, S& s);
 };
 
 }  // namespace cdem::coupling

@@ -34,6 +34,9 @@ class SubcycledBlocks final : public Solver {
   void integrate(const StepInfo& s) override;
   void add_energy(EnergyLedger& e) const override { b_.add_energy(e); }
   ForceBalance force_balance() const override { return b_.force_balance(); }
+  // The blocks' state (held_ is made again at each step).
+  void save(CheckpointWriter& w) const override { b_.save(w); }
+  void load(CheckpointReader& r) override { b_.load(r); }
 
  private:
   // Sub-step k of scheduler step s: steps are numbered s.step * n + k.
@@ -54,6 +57,8 @@ class RigidBlocks final : public Solver {
   void boundary_forces(const StepInfo& s) override { b_.boundary_forces(s); }
   void integrate(const StepInfo& s) override { b_.integrate(s); }
   void add_energy(EnergyLedger& e) const override { b_.add_energy(e); }
+  void save(CheckpointWriter& w) const override { b_.save(w); }
+  void load(CheckpointReader& r) override { b_.load(r); }
 
  private:
   BlockSolver& b_;

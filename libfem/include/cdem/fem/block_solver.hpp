@@ -60,6 +60,8 @@ class BlockSolver final : public Solver {
   void integrate(const StepInfo& s) override;
   void add_energy(EnergyLedger& e) const override;
   ForceBalance force_balance() const override;
+  void save(CheckpointWriter& w) const override;
+  void load(CheckpointReader& r) override;
 
   // --- queries ---
   int num_nodes() const { return static_cast<int>(mass.size()); }
@@ -113,6 +115,7 @@ class BlockSolver final : public Solver {
   std::vector<double> plastic_work_;  // per block: accumulated plastic dissipation
   MotionSums works_;  // accumulated works of the motion update
   bool finalized_ = false;
+  template <class A, class S> static void fields(A& a, S& s);  // the checkpoint's (checkpoint.hpp)
 };
 
 }  // namespace cdem

@@ -52,6 +52,11 @@ class JwlBlock {
   // Per element of the block (index e - begin): pressure, burn fraction.
   const std::vector<double>& pressure() const { return p_; }
   const std::vector<double>& burn() const { return F_; }
+  // The burn state for a checkpoint (checkpoint.hpp): energies, burn fractions, pressures and the
+  // pending work; the reference areas, arrival times and ramps are the set-up's.
+  template <class A, class S> static void fields(A& a, S& s) {
+    a("E", s.E_), a("F", s.F_), a("p", s.p_), a("half_work", s.half_), a("dt", s.dt_), a("pending", s.pending_);
+  }
 
  private:
   double element_work(int k, const std::array<int, 3>* tri, const double* v,

@@ -12,6 +12,9 @@
 
 namespace cdem {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 // A material point of a block: its element and barycentric weights in the reference mesh.
 struct MaterialPoint {
   int element = -1;
@@ -42,6 +45,9 @@ class Monitors {
   virtual std::vector<ProfileRow> profile() const = 0;
   bool has_profile() const { return profile_.enabled; }
   void write_profile_csv(const std::string& path) const;
+  // The samples so far, for a checkpoint (checkpoint.hpp); load refuses other columns.
+  void save(CheckpointWriter& w) const;
+  void load(CheckpointReader& r);
 
  protected:
   explicit Monitors(const ProfileSpec& p) : profile_(p) { columns_.push_back("t"); }

@@ -7,10 +7,13 @@
 //      once when a solver's estimate expired: Solver::dt_expired)
 // and it stops with a message naming the step and the entity when the step collapses, or when
 // the energy balance fails (the run creates energy).
+#include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "cdem/fem/checkpoint.hpp"
 #include "cdem/fem/energy.hpp"
 #include "cdem/fem/solver.hpp"
 
@@ -35,6 +38,16 @@ struct RunControl {
   // Progress on stderr: none; one updating line (for a terminal) with t, steps, dt, steps/s and
   // the time left; or a line at every 5% of t_end (for a log). progress_mode() picks one.
   enum class Progress { none, line, log } progress = Progress::none;
+  // Checkpoints (docs/design.md "Checkpoints"), all taken at the start of a step. With
+  // `checkpoint_write` set: every `checkpoint_every` steps (0: never); when `stop` is set (by a
+  // signal), after which the run returns, interrupted; and when a guard stops the run, the last
+  // state the energy check passed (kept in memory every energy_every steps), named in the
+  // guard's message. `checkpoint_state` adds the caller's state (monitors, frames) to each;
+  // `checkpoint_write` writes one and returns the file's path.
+  long checkpoint_every = 0;
+  std::function<void(CheckpointWriter&)> checkpoint_state;
+  std::function<std::string(const CheckpointWriter&)> checkpoint_write;
+  const std::atomic<int>* stop = nullptr;  // non-zero: stop
 };
 
 struct RunResult {
@@ -48,6 +61,8 @@ struct RunResult {
   long dt_estimates = 0, dt_expired = 0;  // stable steps estimated; of them, because one expired
   double equilibrium_ratio = 0;  // last measured (0 if never checked)
   bool reached_equilibrium = false;
+  bool interrupted = false;  // stopped by RunControl::stop
+  std::string checkpoint;    // the last checkpoint written, if any
 };
 
 // The progress a run shows: an updating line on a terminal, a line every 5% in a log, nothing in
@@ -64,13 +79,29 @@ class Scheduler {
   RunResult run(const RunControl& c);
   // The ledger assembled from every solver, with the balance error.
   EnergyLedger ledger() const;
+  // The state between two steps (the loop's, the ledger's reference and every solver's), taken
+  // inside run() by the checkpoints of RunControl. load() restores one into freshly built
+  // solvers, added in the same order; the next run() continues from it.
+  void save(CheckpointWriter& w) const;
+  void load(CheckpointReader& r);
 
   // Names of the phases as run, in order, when tracing is on (the step-order test uses it).
   void trace(std::vector<std::string>* out) { trace_ = out; }
 
  private:
   DtEstimate stable_dt(RunResult& r) const;
+  std::shared_ptr<const CheckpointWriter> snapshot(const RunControl& c) const;
+  // One step (phases 1-8) from loop_.
+  template <class Phase> void step(const RunControl& c, const Phase& phase);
   std::vector<Solver*> solvers_;
+  // Where the run is: the step to take, the step in force, the first step, the estimate.
+  struct Loop {
+    StepInfo s;
+    double dt = 0, dt0 = 0;
+    DtEstimate est;
+    RunResult r;
+  } loop_;
+  bool resume_ = false;  // load() filled loop_: run() continues from it
   std::vector<Observer> observers_;
   std::vector<std::string>* trace_ = nullptr;
   mutable double initial_energy_ = 0, energy_scale_ = 0;

@@ -5,9 +5,13 @@
 #include <limits>
 #include <string>
 
+#include "cdem/fem/errors.hpp"
+
 namespace cdem {
 
 struct EnergyLedger;
+class CheckpointWriter;
+class CheckpointReader;
 
 // Where the current step is, for the phases and for error messages.
 struct StepInfo {
@@ -54,6 +58,11 @@ class Solver {
   // Phase 7: adds this solver's energies to the ledger.
   virtual void add_energy(EnergyLedger&) const {}
   virtual ForceBalance force_balance() const { return {}; }
+  // Checkpoints (docs/design.md "Checkpoints"), taken between two steps: everything the next
+  // steps read that set-up does not make again, so that a freshly built solver that loads it
+  // continues bit for bit. A solver that cannot be checkpointed says so.
+  virtual void save(CheckpointWriter&) const { throw InputError(name() + " cannot be checkpointed"); }
+  virtual void load(CheckpointReader&) { throw InputError(name() + " cannot be restarted from a checkpoint"); }
 };
 
 }  // namespace cdem

@@ -4,6 +4,7 @@
 // include paths and code using these functions builds without them.
 #include <array>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "cdem/fem/mesh.hpp"
@@ -51,6 +52,19 @@ class PvdSeries {
   // Rewrites the whole file (through a temporary file renamed into place, so a reader never sees
   // half a file); call after each frame so a crashed run still has a valid series.
   void write() const;
+  // The frames so far, for a checkpoint (checkpoint.hpp).
+  template <class A, class S> static void fields(A& a, S& s) {
+    std::vector<double> time;
+    std::vector<std::string> file;
+    std::vector<int> part;
+    for (const Entry& e : s.entries_) time.push_back(e.time), file.push_back(e.file), part.push_back(e.part);
+    a("time", time), a("file", file), a("part", part);
+    if constexpr (!std::is_const_v<S>) {
+      s.entries_.clear();
+      for (std::size_t k = 0; k < time.size() && k < file.size() && k < part.size(); ++k)
+        s.entries_.push_back({time[k], file[k], part[k]});
+    }
+  }
 
  private:
   struct Entry {

@@ -47,6 +47,7 @@
 // fraction then rises linearly from 0 to 1 over the time the front takes to cross `burn_cells`
 // particle diameters, and never falls.
 #include <array>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -113,6 +114,25 @@ class Charge {
   const std::vector<double>& burn() const { return F_; }
   const std::vector<double>& relative_volume() const { return V_; }
   const std::vector<double>& pressure() const { return p_; }
+  // The checkpoint's fields (checkpoint.hpp): the burn state, the groups' kinds and the pending
+  // work; the material and the particles in the charge are the set-up's.
+  template <class A, class S> static void fields(A& a, S& s) {
+    a("in", s.in_), a("particles", s.particles_), a("t_front", s.t_front_), a("ramp", s.ramp_);
+    a("F", s.F_), a("V", s.V_), a("E", s.E_), a("p", s.p_), a("V0", s.V0_);
+    // ref_ pairs a triangle with a double: written as two arrays (no padding in the file).
+    std::vector<Triangle> ref_tri(s.ref_.size());
+    std::vector<double> ref_a(s.ref_.size());
+    for (std::size_t k = 0; k < s.ref_.size(); ++k) ref_tri[k] = s.ref_[k].first, ref_a[k] = s.ref_[k].second;
+    a("ref/tri", ref_tri), a("ref/twice_area", ref_a);
+    if constexpr (!std::is_const_v<S>) {
+      s.ref_.resize(ref_tri.size());
+      for (std::size_t k = 0; k < ref_tri.size() && k < ref_a.size(); ++k) s.ref_[k] = {ref_tri[k], ref_a[k]};
+    }
+    a("kind", s.kind_), a("explosive", s.explosive_), a("pg_start", s.pg_start_), a("pg", s.pg_);
+    a("interface", s.interface_), a("group_a0", s.group_a0_), a("group_V", s.group_V_), a("group_p", s.group_p_);
+    a("force", s.force_), a("work_half", s.work_half_), a("dt", s.dt_), a("pending", s.pending_);
+    a("interface_known", s.interface_known_), a("internal0", s.internal0_);
+  }
 
  private:
   // The second half of group g's work (velocities now v(n+1/2)) added to its first.

@@ -23,6 +23,12 @@ class CandidateList {
   const std::vector<int>& start() const { return start_; }
   const std::vector<int>& index() const { return index_; }
   long builds() const { return builds_; }
+  // The checkpoint's fields (checkpoint.hpp): the rows and the positions of the last build; the
+  // build's scratch is written before it is read.
+  template <class A, class S> static void fields(A& a, S& s) {
+    a("start", s.start_), a("index", s.index_), a("x_at_build", s.x_at_build_), a("skin", s.skin_);
+    a("builds", s.builds_);
+  }
 
  private:
   std::vector<int> start_, index_;
@@ -58,6 +64,7 @@ inline bool touching(const double* x, const double* r, int i, int j, double delt
 // therefore not symmetric. Ties in angle are broken by index, so the result is deterministic.
 struct ContactLists {
   std::vector<int> start, nbr;  // compressed rows, as CandidateList
+  template <class A, class S> static void fields(A& a, S& s) { a("start", s.start), a("nbr", s.nbr); }
 };
 // Which rows changed in the last update_contact_lists, per particle (1: the row differs from the
 // one the lists held before, or they held none), and whether any did.
@@ -69,6 +76,12 @@ struct ContactChanges {
   // hosts kept their rows, and the rows in fixed slots with their lengths.
   std::vector<char> skipped;
   std::vector<int> touching_slots, contact_slots, touching_count, contact_count;
+  template <class A, class S> static void fields(A& a, S& s) {
+    a("touching", s.touching), a("contacts", s.contacts), a("any_touching", s.any_touching);
+    a("any_contacts", s.any_contacts), a("hosts_evaluated", s.hosts_evaluated), a("skipped", s.skipped);
+    a("touching_slots", s.touching_slots), a("contact_slots", s.contact_slots);
+    a("touching_count", s.touching_count), a("contact_count", s.contact_count);
+  }
 };
 // Each host's displacement margin (travel.hpp): its patch's clock when its rows were last computed
 // and their slack. Its rows cannot change while no particle has moved by the least of
@@ -97,6 +110,10 @@ struct ContactMargins {
   std::vector<double> patch_at_min, patch_slack_min;
   long candidate_build = -1;  // the candidate list the margins were taken on
   long layout = -1;           // the patches' layout whose clocks they were taken on
+  template <class A, class S> static void fields(A& a, S& s) {
+    a("at", s.at), a("slack", s.slack), a("wait", s.wait), a("patch_at_min", s.patch_at_min);
+    a("patch_slack_min", s.patch_slack_min), a("candidate_build", s.candidate_build), a("layout", s.layout);
+  }
 };
 // Refreshes both lists of every particle in one pass over its candidates (the rows are those of
 // build_touching_lists and build_contact_lists below), and reports which rows changed. Rows that

@@ -83,6 +83,24 @@ class ElementSystem {
   int size() const { return static_cast<int>(keys_.size()); }
   long hosts_examined() const { return hosts_examined_; }  // in the last update, for the skip's savings
   long checks_evaluated() const { return checks_evaluated_; }  // deletion checks in the last update
+  // The checkpoint's fields (checkpoint.hpp): the elements by identity with everything the next
+  // update reads of the last (N, leaders, the deletion checks' answers and margins, the open gaps,
+  // the lists of the last call); the scratch of update is written before it is read.
+  template <class A, class S> static void fields(A& a, S& s) {
+    a("keys", s.keys_), a("previous", s.previous_), a("n", s.n_), a("leader", s.leader_);
+    a("leader_list", s.leader_list_), a("host_start", s.host_start_), a("ok", s.ok_);
+    a("margin_at", s.margin_at_), a("margin_slack", s.margin_slack_), a("margin_patch", s.margin_patch_);
+    a("margin_at_min", s.margin_at_min_), a("margin_slack_min", s.margin_slack_min_);
+    a("margins_whole", s.margins_whole_), a("margin_layout", s.margin_layout_);
+    a("open_gaps", s.open_gaps_), a("was", s.was_), a("hosts_examined", s.hosts_examined_);
+    a("checks_evaluated", s.checks_evaluated_), a("updated", s.updated_), a("previous_is_keys", s.previous_is_keys_);
+    {
+      typename A::Scope scope(a, "last_contacts");
+      ContactLists::fields(a, s.last_contacts_);
+    }
+    typename A::Scope scope(a, "last_touching");
+    ContactLists::fields(a, s.last_touching_);
+  }
 
  private:
   int find(int host, int b, int c) const;  // index of key (host, b, c), or -1

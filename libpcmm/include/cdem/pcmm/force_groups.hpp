@@ -54,6 +54,13 @@ class ForceGroups {
   // Triangles whose copies were grouped, summed over every rebuild so far (the full path groups
   // all of them at every step, the skip path only the changed ones).
   long triangles_grouped() const { return triangles_grouped_; }
+  // The checkpoint's fields (checkpoint.hpp): the groups with their stresses; the scratch of the
+  // grouping is written before it is read.
+  template <class A, class S> static void fields(A& a, S& s) {
+    a("tri", s.tri), a("mult", s.mult), a("n", s.n), a("opener", s.opener), a("scale", s.scale);
+    a("stress", s.stress), a("stress_next", s.stress_next), a("elem_group", s.elem_group);
+    a("built", s.built_), a("triangles_grouped", s.triangles_grouped_);
+  }
 
  private:
   void resize(int groups);  // every group array

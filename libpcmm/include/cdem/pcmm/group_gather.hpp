@@ -44,6 +44,12 @@ struct GroupGather {
   int num_tiles() const { return static_cast<int>(tile_start.size()) - 1; }
   // From the groups' triangles in order of their owners (std::logic_error if not).
   void build(const std::vector<std::array<int, 3>>& tri);
+  // The checkpoint's fields (checkpoint.hpp): the order and the layout made from it (the order is
+  // the one made when the flow last asked for it, so it cannot be made again from the positions).
+  template <class A, class S> static void fields(A& a, S& s) {
+    a("tile", s.tile), a("rank", s.rank), a("particle_at", s.particle_at), a("tile_start", s.tile_start);
+    a("reach_start", s.reach_start), a("entry_start", s.entry_start), a("entry", s.entry), a("ring", s.ring);
+  }
 
  private:
   std::vector<int> places_, own_, last_, fill_;  // build's scratch

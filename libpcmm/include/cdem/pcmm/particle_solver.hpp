@@ -86,6 +86,8 @@ class ParticleSolver final : public Solver {
   void integrate(const StepInfo& s) override;
   void add_energy(EnergyLedger& e) const override;
   ForceBalance force_balance() const override;
+  void save(CheckpointWriter& w) const override;
+  void load(CheckpointReader& r) override;
 
   // --- queries ---
   int size() const { return p.size(); }
@@ -164,6 +166,7 @@ class ParticleSolver final : public Solver {
   std::vector<int> dashpot_of_;     // per particle: index into dashpots_, or -1
   MotionSums works_;  // accumulated works of the motion update
   double plastic_ = 0;
+  template <class A, class S> static void fields(A& a, S& s);  // the checkpoint's (checkpoint.hpp)
 };
 
 }  // namespace cdem::pcmm

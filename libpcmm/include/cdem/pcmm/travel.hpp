@@ -60,6 +60,12 @@ class Travel {
   const std::vector<int>& order() const { return order_; }
   int patch_start(int t) const { return start_[t]; }
   long layout() const { return layout_; }
+  // The checkpoint's fields (checkpoint.hpp): the patches, their halos and clocks.
+  template <class A, class S> static void fields(A& a, S& s) {
+    a("order", s.order_), a("start", s.start_), a("patch_of", s.patch_of_), a("halo_start", s.halo_start_);
+    a("halo", s.halo_), a("clock", s.clock_), a("step", s.step_), a("moved", s.moved_), a("last", s.last_);
+    a("layout", s.layout_), a("halo_at_layout", s.halo_at_layout_);
+  }
 
  private:
   std::vector<int> order_, start_, patch_of_, halo_start_, halo_;
