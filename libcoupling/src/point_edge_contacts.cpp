@@ -451,13 +451,13 @@ void PointEdgeContacts::fields(A& a, S& s) {
 }
 
 void PointEdgeContacts::save(CheckpointWriter& w) const {
-  w("points", num_points()), w("edges", num_edges());
+  w("num_points", num_points()), w("num_edges", num_edges());
   fields(w, *this);
 }
 
 void PointEdgeContacts::load(CheckpointReader& r) {
   int np = 0, ne = 0;
-  r("points", np), r("edges", ne);
+  r("num_points", np), r("num_edges", ne);
   if (np != num_points() || ne != num_edges())
     throw InputError("checkpoint '" + r.path() + "' holds " + std::to_string(np) + " points and " + std::to_string(ne) +
                      " edges in " + name() + "; this run has " + std::to_string(num_points()) + " and " +

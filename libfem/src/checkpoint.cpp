@@ -122,7 +122,13 @@ const char* const kIndex = "index";
 
 void CheckpointWriter::put(const std::string& name, CheckpointKind kind, const void* data, std::size_t bytes) {
   const std::string path = prefix_ + name;
-  if (path == kIndex || !blobs_.emplace(path, CheckpointBlob{kind, {}}).second)
+  // A name is a dataset or a folder of them, never both (HDF5's groups).
+  for (std::size_t at = path.find('/'); at != std::string::npos; at = path.find('/', at + 1))
+    if (blobs_.count(path.substr(0, at))) throw std::logic_error("checkpoint field '" + path.substr(0, at) + "' is also a folder");
+  const auto next = blobs_.lower_bound(path + "/");
+  if (next != blobs_.end() && next->first.compare(0, path.size() + 1, path + "/") == 0)
+    throw std::logic_error("checkpoint field '" + path + "' is also a folder");
+  if (path == kIndex || path == "scene" || !blobs_.emplace(path, CheckpointBlob{kind, {}}).second)
     throw std::logic_error("checkpoint field '" + path + "' given twice");
   auto& b = blobs_[path].bytes;
   b.resize(bytes);

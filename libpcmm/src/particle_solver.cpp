@@ -355,14 +355,14 @@ void ParticleSolver::fields(A& a, S& s) {
 
 void ParticleSolver::save(CheckpointWriter& w) const {
   w("size", size());
-  w("charge", charge_ != nullptr);
+  w("has_charge", charge_ != nullptr);
   fields(w, *this);
 }
 
 void ParticleSolver::load(CheckpointReader& r) {
   int n = 0;
   bool charge = false;
-  r("size", n), r("charge", charge);
+  r("size", n), r("has_charge", charge);
   if (n != size() || charge != (charge_ != nullptr))
     throw InputError("checkpoint '" + r.path() + "' holds " + std::to_string(n) + " particles in " + name() +
                      (charge ? " with" : " without") + " a charge; this run has " + std::to_string(size()) +
