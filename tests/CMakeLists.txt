@@ -2,7 +2,7 @@
 include(GoogleTest)
 file(GLOB CDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(cdem_tests ${CDEM_TEST_SOURCES})
-target_link_libraries(cdem_tests PRIVATE cdem_case Eigen3::Eigen ${VTK_LIBRARIES} GTest::gtest_main)
+target_link_libraries(cdem_tests PRIVATE cdem_case Eigen3::Eigen PkgConfig::HDF5 ${VTK_LIBRARIES} GTest::gtest_main)
 target_compile_definitions(cdem_tests PRIVATE CDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vtk_module_autoinit(TARGETS cdem_tests MODULES ${VTK_LIBRARIES})
 # The case executables find the scenes beside their build tree; a build outside the source tree

@@ -101,6 +101,7 @@ class CheckpointWriter : public CheckpointArchive {
   void set_scene(const nlohmann::json& scene) { scene_ = scene.dump(); }
   void set_step(long step, double t) { step_ = step, t_ = t; }
   long step() const { return step_; }
+  const std::map<std::string, CheckpointBlob>& blobs() const { return blobs_; }
   // Writes the file at `path`: into a file beside it, flushed to the disk (fsync), then renamed
   // over it, so that `path` is always either the old file or the whole new one.
   void write(const std::string& path) const;
