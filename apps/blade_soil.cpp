@@ -199,6 +199,8 @@ int main(int argc, char** argv) {
         "  --substeps N         blade sub-steps per soil step when subcycled (0: from the steel's dt)\n"
         "  --density-scale S    soil density x S (S >= 1), the added mass reported\n"
         "  --geostatic-t T      the geostatic stage's time limit\n");
+    if (opt.checkpoint_every > 0 || !opt.restart.empty())
+      throw InputError("blade_soil has no checkpoints yet: its staged run has its own scheduler (docs/design.md \"Checkpoints\")");
     set_threads(opt.threads);
     nlohmann::json j = read_json_file(opt.scene);
     nlohmann::json jc = j.contains("cutting") ? j["cutting"] : nlohmann::json::object();

@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
     }
 
     // 3. Monitors: the front and every block's motion, each step a row at the monitors' rate.
+    if (!opt.restart.empty())
+      throw InputError("water_blocks cannot --restart: its front history is not in the checkpoint (docs/design.md \"Checkpoints\")");
     CaseRun run(opt, scene);
     const pcmm::ParticleSolver& w = run.particle_set(water.name);
     const BlockSolver& b = run.blocks();

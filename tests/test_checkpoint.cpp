@@ -335,3 +335,49 @@ TEST(Checkpoint, SigintWritesACheckpointAndAnInterruptedSummary) {
   EXPECT_FALSE(r.at("interrupted").get<bool>());
   EXPECT_EQ(comparable(nlohmann::json::parse(read(base / "whole" / "summary.json"))), comparable(r));
 }
+
+namespace {
+
+// A solver whose step `fail_at` goes unstable; its state is its step count.
+class FailsAt final : public Solver {
+ public:
+  explicit FailsAt(long fail_at) : fail_at_(fail_at) {}
+  std::string name() const override { return "fails"; }
+  DtEstimate stable_dt() const override { return {1e-3, "fails"}; }
+  void clear_forces() override {}
+  void integrate(const StepInfo& s) override {
+    if (++steps_ == fail_at_) throw InstabilityError("step " + std::to_string(s.step) + ": a particle went to NaN");
+  }
+  void save(CheckpointWriter& w) const override { w("steps", steps_); }
+  void load(CheckpointReader& r) override { r("steps", steps_); }
+
+ private:
+  long fail_at_, steps_ = 0;
+};
+
+}  // namespace
+
+// A guard that stops the run writes the last state the energy check passed (the start of step
+// 20 with a check every 10 steps, for a failure in step 25) and names it in its message.
+TEST(Checkpoint, GuardWritesTheLastGoodStateAndSaysHowToRestart) {
+  FailsAt solver(25);
+  Scheduler sched;
+  sched.add(&solver);
+  RunControl c;
+  c.t_end = 1;
+  c.energy_every = 10;
+  std::vector<long> written;
+  c.checkpoint_write = [&](const CheckpointWriter& w) {
+    written.push_back(w.step());
+    return "checkpoint_" + std::to_string(w.step()) + ".h5";
+  };
+  try {
+    sched.run(c);
+    FAIL() << "the failing step did not stop the run";
+  } catch (const InstabilityError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("a particle went to NaN"), std::string::npos) << m;
+    EXPECT_NE(m.find("--restart checkpoint_20.h5 and a smaller time.safety"), std::string::npos) << m;
+  }
+  EXPECT_EQ(written, std::vector<long>{20});
+}
