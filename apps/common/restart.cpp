@@ -19,6 +19,7 @@ extern "C" void on_interrupt(int sig) { interrupt_signal().store(sig); }
 void catch_interrupts() {
   struct sigaction sa {};
   sa.sa_handler = on_interrupt;
+  sa.sa_flags = SA_RESETHAND;  // once: a second Ctrl-C ends the process at once
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);

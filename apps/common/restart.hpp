@@ -11,8 +11,9 @@ namespace cdem {
 
 // 0, or the signal (SIGINT, SIGTERM) that asked the run to stop, once catch_interrupts() is on.
 std::atomic<int>& interrupt_signal();
-// From now on SIGINT and SIGTERM set interrupt_signal() instead of ending the process; the
-// scheduler then finishes the step, writes a checkpoint and returns (RunControl::stop).
+// From now on the first SIGINT or SIGTERM sets interrupt_signal() instead of ending the process
+// (a second one ends it); the scheduler then finishes the step, writes a checkpoint and returns
+// (RunControl::stop).
 void catch_interrupts();
 
 // Writes `w` as <out>/checkpoint_<step>.h5 (crash-safely, CheckpointWriter::write) and removes
