@@ -300,7 +300,9 @@ TEST(Checkpoint, KilledRunRestartsFromItsLastWholeCheckpoint) {
   ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the run was not killed";
   const auto kept = checkpoints(base / "killed");
   ASSERT_FALSE(kept.empty());
-  EXPECT_LE(kept.size(), 2u) << "the last two are kept";
+  // The last two are kept; the oldest is removed only after the new one is whole, so a kill in
+  // between leaves three.
+  EXPECT_LE(kept.size(), 3u);
   const fs::path last = kept.rbegin()->second;
   ASSERT_EQ(std::system(gravity_column_run(base / "restarted", "--restart " + last.string()).c_str()), 0)
       << read(base.string() + "/restarted.log");
