@@ -27,7 +27,7 @@ struct LastFrame {
 };
 
 // The kind of a series from its file stem: blocks, particles[_set], elements[_set], contacts[_set],
-// springs_<relation>; blade_soil's own series holds both its particles and its blade.
+// springs_<relation>.
 std::string kind_of(const std::string& stem) {
   for (const char* k : {"blocks", "particles", "elements", "contacts", "springs"})
     if (stem.rfind(k, 0) == 0) return k;
@@ -204,15 +204,17 @@ TEST(ParaViewOutput, UniaxialCompressionBlocks) {
   EXPECT_EQ(f.block_cells, count(s, "elements"));
 }
 
-// Case D: blade_soil writes its own series (the soil's particles and the blade, two parts).
+// Case D: the blade, the soil's particles, elements and contacts, and the soil-blade springs.
 TEST(ParaViewOutput, BladeSoil) {
   const fs::path out = fs::temp_directory_path() / "cdem_paraview_blade_soil";
   const auto s = run_with_all_series("blade_soil", "blade_soil.json", "--quick --blade rigid --density-scale 100",
                                      "blade_soil");
   const LastFrame f = read_output(out);
-  EXPECT_EQ(f.kinds, (std::set<std::string>{"particles", "blocks"}));
+  EXPECT_EQ(f.kinds, (std::set<std::string>{"blocks", "particles", "elements", "contacts", "springs"}));
   EXPECT_EQ(f.particles, count(s, "particles"));
   EXPECT_EQ(f.block_nodes, count(s, "nodes"));
+  EXPECT_EQ(f.block_cells + f.elements, count(s, "elements"));
+  EXPECT_EQ(f.springs, count(s, "point_edge_contacts"));
 }
 
 // Case E: the charge's particles, elements and contacts.

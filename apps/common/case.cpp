@@ -22,6 +22,7 @@
 #include "cdem/pcmm/particle_builder.hpp"
 #include "cdem/pcmm/particle_monitors.hpp"
 #include "cdem/pcmm/validator.hpp"
+#include "restart.hpp"
 
 namespace fs = std::filesystem;
 
@@ -209,6 +210,11 @@ void CaseRun::run() {
             << " contact relations; t_end " << t_end_ << " s, " << set_threads(0)
             << " threads; the resolved scene is in " << opt_.out << "/scene_resolved.json\n";
 
+  // A staged run's case keeps state from its stages outside the solvers (a reference state), which
+  // a checkpoint does not hold.
+  if (!stages_.empty() && (opt_.checkpoint_every > 0 || !opt_.restart.empty()))
+    throw InputError(opt_.name + ": a staged run (stage '" + stages_.front().name +
+                     "') has no checkpoints yet (docs/design.md \"Checkpoints\")");
   // The stages, each on its own scheduler: its solvers, its energy ledger, its clock from 0.
   const auto wall_stages = std::chrono::steady_clock::now();
   nlohmann::json stages = nlohmann::json::object();
@@ -260,7 +266,7 @@ void CaseRun::run() {
   if (scene_.output.springs)
     for (std::size_t k = 0; k < contacts_.size(); ++k) {
       const coupling::PointEdgeContacts* cs = contacts_[k].get();
-      add_series("springs_" + scene_.contacts[k].name, [cs](const std::string& f) { coupling::write_spring_frame(f, *cs); });
+      add_series("springs_" + cs->relation(), [cs](const std::string& f) { coupling::write_spring_frame(f, *cs); });
     }
   int frame = 0;
   auto write_frame = [&](double t) {
@@ -275,9 +281,41 @@ void CaseRun::run() {
   const double sample_dt = t_end_ / scene_.monitor_samples;
   const double frame_dt = scene_.frames > 0 ? t_end_ / scene_.frames : 0;
   double next_sample = sample_dt, next_frame = frame_dt;
-  monitors_->stream_csv(opt_.out + "/monitors.csv");
-  monitors_->sample(0.0);
-  if (scene_.frames > 0) write_frame(0.0);
+  // Checkpoints (restart.hpp): the scheduler's state, then the case's own.
+  const nlohmann::json identity = scene_identity(resolved);
+  rc.checkpoint_every = opt_.checkpoint_every;
+  rc.checkpoint_state = [&](CheckpointWriter& w) {
+    w.set_scene(identity);
+    CheckpointArchive::Scope scope(w, "case");
+    w("frame", frame), w("next_sample", next_sample), w("next_frame", next_frame);
+    CheckpointArchive::Scope monitors(w, "monitors");
+    monitors_->save(w);
+    for (const Series& s : series) {
+      CheckpointArchive::Scope f(w, "frames " + s.stem);
+      PvdSeries::fields(w, s.pvd);
+    }
+  };
+  rc.checkpoint_write = [&](const CheckpointWriter& w) { return write_checkpoint(w, opt_.out); };
+  rc.stop = &interrupt_signal();
+  catch_interrupts();
+  if (!opt_.restart.empty()) {
+    CheckpointReader rd(opt_.restart);
+    rd.check_scene(identity);
+    scheduler_.load(rd);
+    CheckpointArchive::Scope scope(rd, "case");
+    rd("frame", frame), rd("next_sample", next_sample), rd("next_frame", next_frame);
+    CheckpointArchive::Scope monitors(rd, "monitors");
+    monitors_->load(rd);
+    for (Series& s : series) {
+      CheckpointArchive::Scope f(rd, "frames " + s.stem);
+      PvdSeries::fields(rd, s.pvd);
+    }
+    std::cout << "restarted from " << opt_.restart << " at step " << rd.step() << " (t = " << rd.t() << " s)\n";
+  } else {
+    monitors_->sample(0.0);
+    if (scene_.frames > 0) write_frame(0.0);
+  }
+  monitors_->stream_csv(opt_.out + "/monitors.csv");  // the rows so far, then each as it comes
   scheduler_.add_observer([&](const StepInfo& s, const RunResult& r) {
     step_ = s;
     const bool last = s.t >= t_end_ * (1 - 1e-12) || r.reached_equilibrium ||
@@ -365,10 +403,22 @@ void CaseRun::run() {
         {"balance_error", l.balance_error}}},
       {"errors", nlohmann::json::object()},
       {"values", nlohmann::json::object()},
+      {"interrupted", result_.interrupted},
   };
   if (!stages_.empty()) {
     summary_["stages"] = stages;
     summary_["wall_with_stages_s"] = std::chrono::duration<double>(t1 - wall_stages).count();
+  }
+  if (!opt_.restart.empty()) summary_["restarted_from"] = opt_.restart;
+  if (result_.interrupted) {
+    // Stopped by a signal (restart.hpp): what was computed is kept, and the case's comparisons,
+    // which need the whole run, are not made.
+    summary_["checkpoint"] = result_.checkpoint;
+    std::ofstream(opt_.out + "/summary.json") << summary_.dump(2) << "\n";
+    throw Interrupted("stopped by signal " + std::to_string(interrupt_signal().load()) + " at step " +
+                          std::to_string(result_.steps) + " (t = " + std::to_string(result_.t) + " s); the state is in " +
+                          result_.checkpoint + ": continue with --restart " + result_.checkpoint,
+                      interrupt_signal().load());
   }
   validate("end");
   if (!validation.empty()) {
@@ -400,6 +450,9 @@ int case_main(const std::function<void()>& body) {
   } catch (const InstabilityError& e) {
     std::cerr << "run stopped: " << e.what() << "\n";
     return 3;
+  } catch (const Interrupted& e) {
+    std::cerr << "interrupted: " << e.what() << "\n";
+    return 128 + e.signal;
   }
 }
 

@@ -76,6 +76,7 @@ class CaseRun {
   const StepInfo& step() const { return step_; }
   EnergyLedger ledger() const { return scheduler_.ledger(); }
   const Monitors& monitors() const { return *monitors_; }
+  const Scheduler& scheduler() const { return scheduler_; }
   const RunResult& result() const { return result_; }
   const nlohmann::json& summary() const { return summary_; }
   double t_end() const { return t_end_; }
@@ -100,7 +101,7 @@ class CaseRun {
 };
 
 // Runs `body` and turns the two kinds of failure into a message and an exit code:
-// 2 for bad input, 3 for a run that went unstable.
+// 2 for bad input, 3 for a run that went unstable; a run a signal stopped exits with 128 + it.
 int case_main(const std::function<void()>& body);
 
 // Relative L2 error of `a` against `b`: ||a - b|| / ||b||.

@@ -69,6 +69,9 @@ CaseCommandLine::CaseCommandLine(const std::string& name, const std::string& def
   app_.add_option("--level", o_.level, "refinement: each level halves the cell size (default 0)")->check(integer_in(0, 8));
   app_.add_option("--threads", o_.threads, "OpenMP threads")->check(integer_in(1, 1024));
   app_.add_option("--t-end", o_.t_end, "stop at T (s) instead of the scene's time.t_end")->check(number_in(Range::positive()));
+  app_.add_option("--checkpoint-every", o_.checkpoint_every,
+                  "write DIR/checkpoint_<step>.h5 every N steps (the last two are kept)")->check(integer_in(1, 2000000000));
+  app_.add_option("--restart", o_.restart, "continue a run of the same scene from a checkpoint");
   app_.add_flag("--quick", o_.quick, "a short run (the scene's time.quick_t_end), for CI");
   app_.add_flag("--validate", o_.validate, "check a particle model's elements with CGAL at the start and the end");
   app_.allow_extras();  // so that an unknown option is named below, with the value it came with

@@ -20,6 +20,8 @@ struct CaseOptions {
   bool quick = false;  // --quick: a short run for CI
   bool validate = false;  // --validate: check a particle model's element system with CGAL, at the start and the end
   double t_end = 0;    // --t-end T: stop at T instead of the scene's time.t_end (0: the scene's)
+  long checkpoint_every = 0;  // --checkpoint-every N: a checkpoint every N steps (restart.hpp)
+  std::string restart;        // --restart FILE: continue from a checkpoint
 };
 
 // Checks of an option's value whose messages name the value, e.g. "--level: must be an integer in

@@ -38,6 +38,8 @@ class ContactsBesidePacedBlock final : public Solver {
   void clear_forces() override { c_.clear_forces(); }
   void contact_forces(const StepInfo& s) override { c_.contact_forces(s); }
   void integrate(const StepInfo& s) override { c_.integrate(s); }
+  void save(CheckpointWriter& w) const override { c_.save(w); }
+  void load(CheckpointReader& r) override { c_.load(r); }
 
  private:
   PointEdgeContacts& c_;
