@@ -114,8 +114,11 @@ RunResult Scheduler::run(const RunControl& c) {
     if (s.step % c.dt_every != 0 && expired) ++r.dt_expired;
     if (s.step % c.dt_every == 0 || expired) {
       phase("stable_dt");
-      est = stable_dt(r);
-      dt = c.safety * est.dt;
+      // Nothing limits the step once every element and spring is gone (particles thrown free):
+      // the step in force is kept. An infinite one would take the run to t_end at once, moving
+      // every point through whatever stands in its way before a contact could see it.
+      const DtEstimate next = stable_dt(r);
+      if (std::isfinite(next.dt) || !(next.dt > 0)) est = next, dt = c.safety * est.dt;
       if (!(dt >= c.dt_collapse_ratio * dt0)) {
         std::ostringstream os;
         os << "step " << s.step << " (t = " << s.t << " s): the time step collapsed to " << dt << " s, below "

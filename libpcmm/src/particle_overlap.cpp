@@ -56,6 +56,16 @@ std::vector<double> overlap_pressure(const ContactLists& touching, const std::ve
   return p;
 }
 
+double overlap_energy(const ContactLists& touching, const std::vector<double>& x, const std::vector<double>& r,
+                      const OverlapSprings& springs) {
+  if (springs.k <= 0) return 0;
+  double u = 0;
+  // Each pair is seen from both its particles: a quarter of f^2 / k from each.
+  for (int i = 0; i < static_cast<int>(r.size()); ++i)
+    springs_of(i, touching, x, r, springs, [&](int, double, double, double, double fn) { u += 0.25 * fn * fn / springs.k; });
+  return u;
+}
+
 OverlapOmega overlap_omega_max_sq(const ContactLists& touching, const std::vector<double>& x,
                                   const std::vector<double>& r, const std::vector<double>& mass,
                                   const OverlapSprings& springs, std::vector<int>& counted) {

@@ -241,7 +241,12 @@ void ParticleSolver::internal_forces(const StepInfo& s) {
 }
 
 void ParticleSolver::contact_forces(const StepInfo&) {
-  if (overlap_.k > 0) dt_expired_ = add_overlap_forces(touching_, p.x, p.radius, overlap_, f_con, &overlap_counted_) || dt_expired_;
+  if (overlap_.k <= 0) return;
+  const int n = 2 * size();
+  f_overlap_.assign(n, 0.0);
+  dt_expired_ = add_overlap_forces(touching_, p.x, p.radius, overlap_, f_overlap_, &overlap_counted_) || dt_expired_;
+  for (int d = 0; d < n; ++d) f_con[d] += f_overlap_[d];
+  v_before_ = p.v;
 }
 
 void ParticleSolver::boundary_forces(const StepInfo&) {
@@ -261,6 +266,9 @@ void ParticleSolver::integrate(const StepInfo& s) {
   const MotionSums sums = integrate_points(a, s.t, s.dt, alpha_);
   if (sums.bad_point >= 0) throw InstabilityError(non_finite_message(a, s, particle_name(sums.bad_point), sums.bad_point));
   works_ += sums;
+  // The springs' work on the particles in the ledger's pairing (motion.cpp), in index order.
+  if (overlap_.k > 0)
+    for (int d = 0; d < 2 * size(); ++d) overlap_work_ += f_overlap_[d] * 0.5 * (v_before_[d] + p.v[d]) * s.dt;
 }
 
 double ParticleSolver::kinetic_energy() const {
@@ -288,6 +296,10 @@ void ParticleSolver::add_energy(EnergyLedger& l) const {
   l.strain += u;
   l.plastic += plastic_;
   works_.add_to(l);
+  // The overlap springs are conservative: the ledger holds their stored energy, not their work.
+  // Their work is, by the pairing, exactly the kinetic energy they make, so counted as work it
+  // would close the balance whatever they did, and an unstable spring mode would grow unseen.
+  if (overlap_.k > 0) l.contact += overlap_energy(touching_, p.x, p.radius, overlap_) + overlap_work_;
 }
 
 ForceBalance ParticleSolver::force_balance() const {

@@ -163,6 +163,8 @@ class ParticleSolver final : public Solver {
   std::vector<Dashpot> dashpots_;
   std::vector<int> dashpot_of_;     // per particle: index into dashpots_, or -1
   MotionSums works_;  // accumulated works of the motion update
+  std::vector<double> f_overlap_, v_before_;  // this step's overlap forces, and v(n-1/2)
+  double overlap_work_ = 0;                    // the overlap springs' work on the particles so far
   double plastic_ = 0;
 };
 
