@@ -33,15 +33,18 @@ TEST(Statics, ExplicitGravityColumnReachesTheCholmodEquilibriumOfTheSameMesh) {
     diff = std::max(diff, std::abs(b.x[i] - b.x0[i] - sol.u[i]));
   }
   RecordProperty("max_displacement_difference_rel", std::to_string(diff / umax));
-  // Same mesh, same discrete equations: what is left is the distance from equilibrium at the
-  // stopping ratio 1e-7 (force) and the geometric nonlinearity of the updated Lagrangian
-  // explicit run (strains of 1e-5); measured 6e-6 of the largest displacement and stress.
-  EXPECT_LT(diff / umax, 1e-4);
+  // Same mesh, same discrete equations: what is left is the geometric nonlinearity of the updated
+  // Lagrangian explicit run against the small-strain solve, of the order of the strain itself:
+  // at most rho g H / E = 1.31e-5 at the base (the scene's 2000 kg/m^3, 20 m, 30 GPa), and the
+  // distance from equilibrium at the stopping ratio 1e-7 (force), an order below. Bound: twice the
+  // largest strain, 2.6e-5, for displacements and stresses alike; measured 6e-6 of the largest.
+  const double bound = 2 * m.rho * 9.81 * 20 / m.E();
+  EXPECT_LT(diff / umax, bound);
   double smax = 0, sdiff = 0;
   for (int e = 0; e < b.num_elements(); ++e) {
     smax = std::max(smax, std::abs(sol.stress[e].yy));
     sdiff = std::max(sdiff, std::abs(b.stress[e].yy - sol.stress[e].yy));
   }
   RecordProperty("max_syy_difference_rel", std::to_string(sdiff / smax));
-  EXPECT_LT(sdiff / smax, 1e-4);
+  EXPECT_LT(sdiff / smax, bound);
 }
