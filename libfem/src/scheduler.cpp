@@ -173,8 +173,11 @@ void Scheduler::step(const RunControl& c, const Phase& phase) {
   if (s.step % c.dt_every != 0 && expired) ++r.dt_expired;
   if (s.step % c.dt_every == 0 || expired) {
     phase("stable_dt");
-    L.est = stable_dt(r);
-    L.dt = c.safety * L.est.dt;
+    // Nothing limits the step once every element and spring is gone (particles thrown free):
+    // the step in force is kept. An infinite one would take the run to t_end at once, moving
+    // every point through whatever stands in its way before a contact could see it.
+    const DtEstimate next = stable_dt(r);
+    if (std::isfinite(next.dt) || !(next.dt > 0)) L.est = next, L.dt = c.safety * L.est.dt;
     if (!(L.dt >= c.dt_collapse_ratio * L.dt0)) {
       std::ostringstream os;
       os << "step " << s.step << " (t = " << s.t << " s): the time step collapsed to " << L.dt << " s, below "

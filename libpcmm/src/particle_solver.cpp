@@ -242,7 +242,13 @@ void ParticleSolver::internal_forces(const StepInfo& s) {
 }
 
 void ParticleSolver::contact_forces(const StepInfo&) {
-  if (overlap_.k > 0) dt_expired_ = add_overlap_forces(touching_, p.x, p.radius, overlap_, f_con, &overlap_counted_) || dt_expired_;
+  if (overlap_.k <= 0) return;
+  const int n = 2 * size();
+  f_overlap_.assign(n, 0.0);
+  dt_expired_ = add_overlap_forces(touching_, p.x, p.radius, overlap_, f_overlap_, &overlap_counted_) || dt_expired_;
+  for (int d = 0; d < n; ++d) f_con[d] += f_overlap_[d];
+  v_before_ = p.v;
+  overlap_energy_before_ = overlap_energy(touching_, p.x, p.radius, overlap_);
 }
 
 void ParticleSolver::boundary_forces(const StepInfo&) {
@@ -262,6 +268,9 @@ void ParticleSolver::integrate(const StepInfo& s) {
   const MotionSums sums = integrate_points(a, s.t, s.dt, alpha_);
   if (sums.bad_point >= 0) throw InstabilityError(non_finite_message(a, s, particle_name(sums.bad_point), sums.bad_point));
   works_ += sums;
+  // The springs' work on the particles in the ledger's pairing (motion.cpp), in index order.
+  if (overlap_.k > 0)
+    for (int d = 0; d < 2 * size(); ++d) overlap_work_ += f_overlap_[d] * 0.5 * (v_before_[d] + p.v[d]) * s.dt;
 }
 
 double ParticleSolver::kinetic_energy() const {
@@ -289,6 +298,15 @@ void ParticleSolver::add_energy(EnergyLedger& l) const {
   l.strain += u;
   l.plastic += plastic_;
   works_.add_to(l);
+  // The overlap springs are conservative: the ledger holds their stored energy, not their work.
+  // Their work is, by the pairing, exactly the kinetic energy they make, so counted as work it
+  // would close the balance whatever they did, and an unstable spring mode would grow unseen.
+  // The work F(n) . (x(n+1) - x(n-1)) / 2 summed over the steps is the stored energy at the mean
+  // of the last two positions, (U(x(n)) + U(x(n+1))) / 2, to second order: that is the pairing.
+  if (overlap_.k > 0) {
+    const double now = overlap_energy(touching_, p.x, p.radius, overlap_);
+    l.contact += 0.5 * ((v_before_.empty() ? now : overlap_energy_before_) + now) + overlap_work_;  // before the first step: U(x0)
+  }
 }
 
 // Everything the next steps read: the particles' fields and every cache of the topology update
@@ -309,6 +327,8 @@ void ParticleSolver::fields(A& a, S& s) {
   a("even_weight", s.even_weight_), a("overlap_counted", s.overlap_counted_), a("dt_expired", s.dt_expired_);
   a("ordered_ring", s.ordered_ring_), a("reorders", s.reorders_), a("element_count", s.elem_count_);
   a("particle_stress_old", s.particle_stress_old_), a("plastic", s.plastic_);
+  a("overlap_work", s.overlap_work_), a("overlap_energy_before", s.overlap_energy_before_), a("overlap_force", s.f_overlap_);
+  a("velocity_before", s.v_before_);
   a("work/external", s.works_.external), a("work/damping", s.works_.damping);
   a("work/boundary", s.works_.boundary), a("work/contact", s.works_.contact);
   {
