@@ -248,10 +248,11 @@ struct SmallBurst {
     ps = pcmm::build_particles(s, s.models.at("regular"), 0);
     sch.add(ps.get());
   }
-  // Runs `steps` steps; returns the largest balance error seen.
-  double run(long steps) {
+  // Runs `steps` steps (at `safety`, the scene's when 0); returns the largest balance error seen.
+  double run(long steps, double safety = 0) {
     RunControl rc = s.time;
     rc.max_steps = steps;
+    if (safety > 0) rc.safety = safety;
     rc.energy_guard = 0;  // the tests read the ledger themselves
     double worst = 0;
     sch.add_observer([&](const StepInfo&, const RunResult&) { worst = std::max(worst, sch.ledger().balance_error); });
@@ -284,34 +285,38 @@ TEST(ChargeEnergy, PureGasBurstKeepsTheBalanceToRoundOff) {
 // wave runs into the viscous sides). The chemical energy released equals the work the products
 // did on the particles plus what remains in the gas (the charge's bookkeeping: round-off), and
 // that work is what the rock and particles hold or lost: kinetic + strain + plastic + absorbed by
-// the dashpots (the ledger's balance). The gas's own part of the balance is exact (the test
-// above); what is left is the rock's own ledger error: its rate-form elasticity, whose stored
-// energy measured from the current stresses differs from the stress work by the order of the
-// volumetric strain times the strain energy, and the stress elements carry off when they die.
-// Measured: 3.0% at its worst (t = 21-32 us, when the rock at the charge's edge is compressed
-// by tens of percent and holds 4.4 MJ/m of strain energy, a fifth of the work; counting that
-// energy from the elements' stresses instead of the particles' makes it 5.4%), falling to 0.64%
-// once the strain energy has run off as waves (and 1.28% of the work at the end). Bounds: 4% at
-// the worst, 1% at the end. (With the triangles' reference areas taken from the particles'
-// reference positions, the products did 24 times the chemical energy of work here: charge.hpp.)
+// the dashpots, less the energy the element changes removed (the ledger's topology term,
+// docs/method.md 12). What is left is the step's integration error, which the ledger is there to
+// measure: the rock at the charge's edge is compressed by tens of percent within a few steps.
+// Measured, balance error at the end: 0.0369 at the scene's safety 0.8, 0.0125 at 0.4 and 0.0016
+// at 0.2 (the same 0.35 ms): it falls with the step, faster than first order, as an integration
+// error does, so the accounting itself is closed. Bounds: 0.04 at 0.8 (at the worst and at the
+// end); at 0.4, at most half the error at 0.8 (a first-order error would halve; measured 0.34).
+// (With the triangles' reference areas taken from the particles' reference positions, the
+// products did 24 times the chemical energy of work here: charge.hpp.)
 TEST(ChargeEnergy, BurstInRockReleasedEqualsWorkOnTheRockPlusWhatRemainsInTheGas) {
   SmallBurst b(0.1, false);
   const double worst = b.run(300);
   const pcmm::Charge& c = *b.ps->charge();
   const EnergyLedger l = b.sch.ledger();
   const double work = c.work(b.ps->group_triangles(), b.ps->p), gas = c.gas_energy(b.ps->group_triangles(), b.ps->p);
-  const double moved = l.kinetic + l.strain + l.plastic + l.boundary + l.damping;
+  const double moved = l.kinetic + l.strain + l.plastic + l.boundary + l.damping - l.topology;
   std::printf("burst in rock: released %.6g J/m, work %.6g, gas %.6g, KE %.4g U %.4g plastic %.4g boundary %.4g "
-              "(%.3g%% of the work off), balance %.3g, worst %.3g\n",
-              c.released(), work, gas, l.kinetic, l.strain, l.plastic, l.boundary, 100 * (moved - work) / work,
-              l.balance_error, worst);
+              "topology %.4g (%.3g%% of the work off), balance %.3g, worst %.3g\n",
+              c.released(), work, gas, l.kinetic, l.strain, l.plastic, l.boundary, l.topology,
+              100 * (moved - work) / work, l.balance_error, worst);
   EXPECT_NEAR(c.released(), work + gas, 1e-9 * c.released());
   EXPECT_DOUBLE_EQ(l.explosive, work);
   EXPECT_GT(work, 0.1 * c.released());
   EXPECT_GT(l.plastic, 0.0);
-  EXPECT_NEAR(moved, work, 0.02 * work);
-  EXPECT_LT(l.balance_error, 0.01);
+  EXPECT_LT(l.topology, 0.0);  // the crater's elements die holding strain energy
+  EXPECT_LT(l.balance_error, 0.04);
   EXPECT_LT(worst, 0.04);
+  SmallBurst half(0.1, false);
+  half.run(600, 0.4);
+  const double e_half = half.sch.ledger().balance_error;
+  std::printf("burst in rock at safety 0.4: balance %.3g\n", e_half);
+  EXPECT_LT(e_half, 0.5 * l.balance_error);
 }
 
 // docs/design.md "Threads": the charge's passes (pressures, work, debit) write each result from one

@@ -400,6 +400,7 @@ void CaseRun::run() {
         {"contact", l.contact},
         {"external_work", l.external_work},
         {"explosive", l.explosive},
+        {"topology", l.topology},
         {"balance_error", l.balance_error}}},
       {"errors", nlohmann::json::object()},
       {"values", nlohmann::json::object()},

@@ -1,5 +1,7 @@
 #include "cdem/pcmm/particle_solver.hpp"
 
+#include "cdem/pcmm/element_energy.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -85,7 +87,19 @@ void ParticleSolver::update_topology(const StepInfo&) {
   // 4. The even cover's weights where the set changed, then the force groups and the gather's
   //    layout (the full path every step: the same groups, force_groups.hpp).
   if (cover_ == CoverRule::even && (changed || !groups_.built())) update_even_cover();
-  if (changed || !groups_.built() || full_) rebuild_groups();
+  //    A change of the element set makes or removes energy that no force paid for: the ledger's
+  //    topology term, the change of E2 across the rebuild (docs/method.md 12). Where nothing
+  //    changed the groups are rebuilt to the same bits (the full path), and E2 with them.
+  if (changed || !groups_.built() || full_) {
+    const bool counted = changed && groups_.built();
+    const double before = counted ? event_energy() : 0.0;
+    rebuild_groups();
+    if (counted) topology_energy_ += event_energy() - before;
+  }
+}
+
+double ParticleSolver::event_energy() const {
+  return element_event_energy(groups_, p.x.data(), p.v.data(), last_dt_, mat_, charge_ ? charge_->kinds().data() : nullptr);
 }
 
 void ParticleSolver::update_even_cover() {
@@ -271,6 +285,7 @@ void ParticleSolver::integrate(const StepInfo& s) {
   // The springs' work on the particles in the ledger's pairing (motion.cpp), in index order.
   if (overlap_.k > 0)
     for (int d = 0; d < 2 * size(); ++d) overlap_work_ += f_overlap_[d] * 0.5 * (v_before_[d] + p.v[d]) * s.dt;
+  last_dt_ = s.dt;
 }
 
 double ParticleSolver::kinetic_energy() const {
@@ -286,16 +301,13 @@ std::array<double, 2> ParticleSolver::momentum() const {
 }
 
 void ParticleSolver::add_energy(EnergyLedger& l) const {
-  // Strain energy lives on particles, as every other field: each holds the volume m_p / rho, less
-  // a charge particle's share of the products, rho0 V0_p / rho (charge.hpp).
-  double u = 0;
-  for (int i = 0; i < size(); ++i) {
-    const double gas = charge_ && charge_->particle(i) ? charge_->rho0() * charge_->initial_volume(i) : 0.0;
-    u += (p.mass[i] - gas) / mat_.rho * strain_energy_density(p.stress[i], mat_);
-  }
+  // Strain energy over the force groups (E1), the energy the elements' forces pay for; not over
+  // the particles' mean stresses (P15), which no force derives from. A charge's products are the
+  // explosive term.
   if (charge_) l.explosive += charge_->work(groups_.tri, p);
   l.kinetic += kinetic_energy();
-  l.strain += u;
+  l.strain += element_strain_energy(groups_, p.x.data(), mat_, charge_ ? charge_->kinds().data() : nullptr);
+  l.topology += topology_energy_;
   l.plastic += plastic_;
   works_.add_to(l);
   // The overlap springs are conservative: the ledger holds their stored energy, not their work.
@@ -327,6 +339,7 @@ void ParticleSolver::fields(A& a, S& s) {
   a("even_weight", s.even_weight_), a("overlap_counted", s.overlap_counted_), a("dt_expired", s.dt_expired_);
   a("ordered_ring", s.ordered_ring_), a("reorders", s.reorders_), a("element_count", s.elem_count_);
   a("particle_stress_old", s.particle_stress_old_), a("plastic", s.plastic_);
+  a("topology_energy", s.topology_energy_), a("last_dt", s.last_dt_);
   a("overlap_work", s.overlap_work_), a("overlap_energy_before", s.overlap_energy_before_), a("overlap_force", s.f_overlap_);
   a("velocity_before", s.v_before_);
   a("work/external", s.works_.external), a("work/damping", s.works_.damping);

@@ -5,7 +5,8 @@
 // the central difference scheme changes kinetic energy by exactly that work. Strain energy is
 // computed from the current stresses; plastic dissipation is accumulated per element and return
 // as S * sigma : C^-1 (trial - returned), never negative. The balance
-//   kinetic + strain + plastic + damping + boundary + contact - external_work - explosive - initial
+//   kinetic + strain + plastic + damping + boundary + contact - external_work - explosive - topology
+//   - initial
 // therefore measures the mismatch between the nodal-force work and the energy stored or
 // dissipated: the integration error of the whole step. A run that creates energy (an unstable
 // step) shows it here, and the scheduler's energy guard stops it.
@@ -24,6 +25,10 @@ struct EnergyLedger {
   // Done by detonation products on the particles (charge.hpp): the chemical energy released
   // minus what remains in the gas, i.e. the products' initial internal energy minus the current.
   double explosive = 0;
+  // Made (+) or removed (-) by the changes of a particle set's element set (docs/method.md 12,
+  // E3): the strain energy of the elements made and deleted, and the half-step works at the ends
+  // of their lives that no stored energy holds.
+  double topology = 0;
   double balance_error = 0;  // |balance| / scale, see above
 };
 

@@ -125,6 +125,7 @@ class ParticleSolver final : public Solver {
  private:
   void update_even_cover();
   void rebuild_groups();  // the force groups, the gather's layout and the particles' counts
+  double event_energy() const;  // E2 of the groups as they are (element_energy.hpp)
   void order_for_gather();
   template <MaterialModel M>
   double update_groups(double dt);  // the element update fused with the gather
@@ -170,6 +171,8 @@ class ParticleSolver final : public Solver {
   double overlap_energy_before_ = 0;           // their stored energy at x(n), this step's start
   double plastic_ = 0;
   template <class A, class S> static void fields(A& a, S& s);  // the checkpoint's (checkpoint.hpp)
+  double topology_energy_ = 0;  // E3: made (+) or removed (-) by changes of the element set
+  double last_dt_ = 0;          // the last step, whose motion E2 pays at a change
 };
 
 }  // namespace cdem::pcmm
