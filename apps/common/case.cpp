@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <stdexcept>
 
 #include "cdem/coupling/spring_output.hpp"
@@ -78,6 +79,34 @@ double contact_skin(const Scene& s, const ContactSpec& c) {
   }
   if (r > 0) return 0.5 * r;
   return size < 1e300 ? 0.05 * size : 1e-3;
+}
+
+// The particles' domain (docs/scenes.md "domain"): the scene's box, which must hold every
+// particle's centre, wall and block node at the start; or the bounding box of all of them (particles with
+// their radii) grown on each side by its larger side, so that only a particle thrown or fallen
+// well clear of everything is removed.
+std::array<double, 4> particle_domain(const Scene& s, const BlockSolver& b,
+                                      const std::vector<const pcmm::ParticleSolver*>& sets) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  std::array<double, 4> box = {inf, inf, -inf, -inf};
+  const std::array<double, 4> declared = s.domain.value_or(box);
+  // A point of the start, and its name when the declared box does not hold it.
+  auto include = [&](double x, double y, double r, const auto& what) {
+    if (s.domain && !(x >= declared[0] && x <= declared[2] && y >= declared[1] && y <= declared[3]))
+      throw InputError(s.file + ": key 'domain.box' does not hold " + what() + " at (" + std::to_string(x) + ", " +
+                       std::to_string(y) + ") at the start");
+    box = {std::min(box[0], x - r), std::min(box[1], y - r), std::max(box[2], x + r), std::max(box[3], y + r)};
+  };
+  for (int n = 0; n < b.num_nodes(); ++n)
+    include(b.x[2 * n], b.x[2 * n + 1], 0.0, [&] { return "block node " + std::to_string(n); });
+  for (const auto& w : s.walls)
+    for (const double* q : {w.from, w.to}) include(q[0], q[1], 0.0, [&] { return "wall '" + w.name + "'"; });
+  for (const pcmm::ParticleSolver* ps : sets)
+    for (int i = 0; i < ps->size(); ++i)
+      include(ps->p.x[2 * i], ps->p.x[2 * i + 1], ps->p.radius[i], [&] { return ps->particle_name(i); });
+  if (s.domain) return declared;
+  const double m = std::max(box[2] - box[0], box[3] - box[1]);
+  return {box[0] - m, box[1] - m, box[2] + m, box[3] + m};
 }
 
 }  // namespace
@@ -155,6 +184,15 @@ CaseRun::CaseRun(CaseOptions opt, Scene scene) : opt_(std::move(opt)), scene_(st
       build_blocks(beside, 0, blocks_);
       solvers_.push_back(&blocks_);
     }
+  }
+  std::vector<const pcmm::ParticleSolver*> all_sets;
+  if (particles_) all_sets.push_back(particles_.get());
+  for (const auto& ps : sets_) all_sets.push_back(ps.get());
+  if (!all_sets.empty()) {
+    const std::array<double, 4> domain = particle_domain(scene_, blocks_, all_sets);
+    if (particles_) particles_->set_domain(domain);
+    for (auto& ps : sets_) ps->set_domain(domain);
+    scene_.resolved["domain"] = {{"box", domain}};
   }
   t_end_ = opt_.t_end > 0 ? opt_.t_end : opt_.quick ? std::min(scene_.quick_t_end, scene_.time.t_end) : scene_.time.t_end;
 }
@@ -386,6 +424,7 @@ void CaseRun::run() {
       {"particles", particles},
       {"point_edge_contacts", point_edge},
       {"gather", gather_summary(all_sets)},
+      {"particles_removed", removed_summary(all_sets)},
       {"elements", elements},
       {"contacts", particles_ ? static_cast<long>(particles_->touching().nbr.size() / 2) : 0L},
       {"element_steps_per_s", wall > 0 ? elements * static_cast<double>(result_.steps) / wall : 0.0},
@@ -463,6 +502,12 @@ nlohmann::json gather_summary(const std::vector<const pcmm::ParticleSolver*>& se
     reorders += s->gather_reorders(), ring = std::max(ring, s->gather_ring()),
         ring_ordered = std::max(ring_ordered, s->gather_ring_when_ordered());
   return {{"reorders", reorders}, {"ring", ring}, {"ring_when_ordered", ring_ordered}};
+}
+
+nlohmann::json removed_summary(const std::vector<const pcmm::ParticleSolver*>& sets) {
+  long n = 0;
+  for (const pcmm::ParticleSolver* s : sets) n += s->removal().count();
+  return n;
 }
 
 nlohmann::json dt_summary(const RunResult& r) {

@@ -109,6 +109,9 @@ double rel_l2(const std::vector<double>& a, const std::vector<double>& b);
 // summary.json's "gather" of particle sets (group_gather.hpp): how often a flow made the gather's
 // order again, and the largest ring (groups a thread keeps) now and when the order was last made.
 nlohmann::json gather_summary(const std::vector<const pcmm::ParticleSolver*>& sets);
+// summary.json's "particles_removed": the particles of these sets that left the domain
+// (libpcmm removal.hpp).
+nlohmann::json removed_summary(const std::vector<const pcmm::ParticleSolver*>& sets);
 // summary.json's "dt_by_solver": each solver's own stable step at the last estimate (before the
 // safety factor) and what limits it.
 nlohmann::json dt_summary(const RunResult& r);

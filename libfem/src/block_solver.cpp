@@ -70,6 +70,9 @@ std::array<double, 2> update_element_range(int begin, int end, const std::array<
 
 int BlockSolver::add_block(const std::string& name, const TriMesh& mesh, const Material& material) {
   if (finalized_) throw std::logic_error("BlockSolver::add_block after finalize");
+  // The scene's meshes were checked when read; a mesh given here directly is checked the same way,
+  // or a zero-area element would reach the stable step as an infinite frequency.
+  check_mesh(mesh, "block '" + name + "'");
   Block b;
   b.name = name;
   b.material = material;

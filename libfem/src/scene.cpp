@@ -420,6 +420,12 @@ Scene parse_scene(const nlohmann::json& j, const std::string& file) {
     s.resolved["output"] = {{"frames", s.frames}, {"elements", s.output.elements}, {"contacts", s.output.contacts},
                             {"springs", s.output.springs}};
   }
+  if (auto d = root.optional_object("domain")) {
+    const auto b = d->numbers("box", 4);
+    if (!(b[2] > b[0] && b[3] > b[1])) d->fail("box", "must be [x0, y0, x1, y1] with x1 > x0 and y1 > y0");
+    s.domain = std::array<double, 4>{b[0], b[1], b[2], b[3]};
+    d->finish();
+  }
   root.finish();
   if (s.blocks.empty() && s.particle_sets.empty()) throw InputError(file + ": the scene has no blocks and no particles");
   for (const auto& b : s.blocks) {

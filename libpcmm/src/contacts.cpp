@@ -210,7 +210,8 @@ int contacts_of(const Nbr* nb, int k, int* out) {
 
 }  // namespace
 
-void CandidateList::build(const std::vector<double>& x, const std::vector<double>& r, double delta, double skin) {
+void CandidateList::build(const std::vector<double>& x, const std::vector<double>& r, double delta, double skin,
+                          const char* removed) {
   check_sizes(x, r, "CandidateList::build");
   if (!(skin >= 0)) throw std::invalid_argument("CandidateList::build: skin must be >= 0, got " + std::to_string(skin));
   const int n = static_cast<int>(r.size());
@@ -286,7 +287,7 @@ void CandidateList::build(const std::vector<double>& x, const std::vector<double
       const int e = cs[yy * nx + x1 + 1];
       for (int k = cs[yy * nx + x0]; k < e; ++k) {
         const Binned& p = bp[k];
-        if (within_cutoff(xi, yi, ri, p.x, p.y, p.r, delta, skin) && p.id != i) emit(p.id);
+        if (within_cutoff(xi, yi, ri, p.x, p.y, p.r, delta, skin) && p.id != i && !(removed && removed[p.id])) emit(p.id);
       }
     }
   };
@@ -305,7 +306,7 @@ void CandidateList::build(const std::vector<double>& x, const std::vector<double
     const int i1 = std::min(n, (ch + 1) * cdem::kChunk);
     for (int i = ch * cdem::kChunk; i < i1; ++i) {
       const std::size_t b = buf.size();
-      search(i, [&buf](int j) { buf.push_back(j); });
+      if (!(removed && removed[i])) search(i, [&buf](int j) { buf.push_back(j); });
       const int m = static_cast<int>(buf.size() - b);
       sort_small(buf.data() + b, m);
       count[i] = m;

@@ -121,7 +121,8 @@ void holds_lanes(const double* x, const double* r, int count, KeyAt&& key_at, co
     test_lanes(x, r, q0, m, key_at, rules, w, t);
     for (int l = 0; l < m; ++l) {
       const auto& k = t.tri[l];
-      out(q0 + l, t.conditions[l] && (t.sure[l] ? t.left[l] != 0 : gap_below_180(x, k[0], k[1], k[2])));
+      const bool gone = rules.removed && (rules.removed[k[0]] || rules.removed[k[1]] || rules.removed[k[2]]);
+      out(q0 + l, !gone && t.conditions[l] && (t.sure[l] ? t.left[l] != 0 : gap_below_180(x, k[0], k[1], k[2])));
     }
   }
 }
@@ -154,7 +155,8 @@ bool element_conditions_hold(const double* x, const double* r, int a, int b, int
   LaneTest t;
   const std::array<int, 3> k{a, b, c};
   test_lanes(x, r, 0, 1, [&](int) { return k; }, rules, window(rules), t);
-  return t.conditions[0] != 0;
+  const bool gone = rules.removed && (rules.removed[a] || rules.removed[b] || rules.removed[c]);
+  return !gone && t.conditions[0] != 0;
 }
 
 bool gap_below_180(const double* x, int a, int b, int c) {

@@ -64,7 +64,7 @@ void ParticleSolver::add_viscous(const std::vector<int>& particles) {
   for (int i : particles) viscous_[i] = 1;
 }
 
-void ParticleSolver::update_topology(const StepInfo&) {
+void ParticleSolver::update_topology(const StepInfo& s) {
   // The stages of the topology update (docs/method.md 1, steps 1-4), each where its state lives.
   // 0. A charge's gas work of the last step, before its elements can die (charge.hpp).
   if (charge_) charge_->debit(groups_.tri, p);
@@ -72,16 +72,21 @@ void ParticleSolver::update_topology(const StepInfo&) {
   //    candidate pairs at cutoff + skin, rebuilt when a particle has moved half the skin, and the
   //    halos from them (travel.hpp).
   travel_.advance(p.x);
-  if (cand_.builds() == 0 || cand_.needs_rebuild(p.x)) {
-    cand_.build(p.x, p.radius, delta_, skin_);
+  //    Particles that left the domain are frozen first (removal.hpp), and the candidates made
+  //    again without them: a new candidate list renews every margin, so both paths stay exact.
+  const bool removed = removal_.remove_outside(p, dofs, s.step, [this](int i) { return particle_strain_energy(i); }) > 0;
+  if (removed || cand_.builds() == 0 || cand_.needs_rebuild(p.x)) {
+    cand_.build(p.x, p.radius, delta_, skin_, removal_.mask());
     travel_.set_halos(cand_, p.x, p.radius);
   }
   // 2. Touching and contact rows (P1, the 30-degree pruning), where a patch or a host left its
   //    margin.
   update_contact_lists(cand_, p.x, p.radius, delta_, touching_, contacts_, changes_, full_ ? nullptr : &contact_margins_,
                        &travel_);
-  // 3. Element deletion and creation (P1-P3) and N, where rows changed.
-  const bool changed = elems_.update(p.x, p.radius, contacts_, touching_, changes_, rules_, full_, &travel_);
+  // 3. Element deletion and creation (P1-P3) and N, where rows changed. At a removal every
+  //    element is checked: an element holding a removed particle fails however little it moved.
+  rules_.removed = removal_.mask();
+  const bool changed = elems_.update(p.x, p.radius, contacts_, touching_, changes_, rules_, full_ || removed, &travel_);
   // 4. The even cover's weights where the set changed, then the force groups and the gather's
   //    layout (the full path every step: the same groups, force_groups.hpp).
   if (cover_ == CoverRule::even && (changed || !groups_.built())) update_even_cover();
@@ -256,6 +261,7 @@ void ParticleSolver::boundary_forces(const StepInfo&) {
   const int n = size();
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
+    if (removal_.removed(i)) continue;
     f_ext[2 * i] += p.mass[i] * gravity_[0];
     f_ext[2 * i + 1] += p.mass[i] * gravity_[1];
   }
@@ -298,6 +304,7 @@ void ParticleSolver::add_energy(EnergyLedger& l) const {
   l.strain += u;
   l.plastic += plastic_;
   works_.add_to(l);
+  l.boundary += removal_.energy();  // carried out of the domain by removed particles
   // The overlap springs are conservative: the ledger holds their stored energy, not their work.
   // Their work is, by the pairing, exactly the kinetic energy they make, so counted as work it
   // would close the balance whatever they did, and an unstable spring mode would grow unseen.
@@ -307,6 +314,11 @@ void ParticleSolver::add_energy(EnergyLedger& l) const {
     const double now = overlap_energy(touching_, p.x, p.radius, overlap_);
     l.contact += 0.5 * ((v_before_.empty() ? now : overlap_energy_before_) + now) + overlap_work_;  // before the first step: U(x0)
   }
+}
+
+double ParticleSolver::particle_strain_energy(int i) const {
+  const double gas = charge_ && charge_->particle(i) ? charge_->rho0() * charge_->initial_volume(i) : 0.0;
+  return (p.mass[i] - gas) / mat_.rho * strain_energy_density(p.stress[i], mat_);
 }
 
 // Everything the next steps read: the particles' fields and every cache of the topology update
@@ -366,6 +378,10 @@ void ParticleSolver::fields(A& a, S& s) {
   {
     Scope scope(a, "gather");
     GroupGather::fields(a, s.gather_);
+  }
+  {
+    Scope scope(a, "removal");
+    Removal::fields(a, s.removal_);
   }
   if (s.charge_) {
     Scope scope(a, "charge");

@@ -18,7 +18,9 @@ struct EnergyLedger {
   double strain = 0;         // elastic strain energy of the current stresses
   double plastic = 0;        // dissipated by plastic returns
   double damping = 0;        // dissipated by local damping
-  double boundary = 0;       // absorbed by viscous (non-reflecting) boundaries
+  // Absorbed by viscous (non-reflecting) boundaries, and carried out of the domain by removed
+  // particles (libpcmm removal.hpp).
+  double boundary = 0;
   double contact = 0;        // stored or dissipated in contact springs (later solvers)
   double external_work = 0;  // by gravity, prescribed velocities and applied loads
   // Done by detonation products on the particles (charge.hpp): the chemical energy released

@@ -2,6 +2,7 @@
 // A scene file (docs/design.md "Scene files and executables"): materials, blocks with their meshes,
 // boundary conditions, gravity, damping, time control, monitors and output, read once through
 // Params so that every key is declared with its default and range in one place (scene.cpp).
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -156,6 +157,9 @@ struct Scene {
   int monitor_samples = 2000;  // rows of monitors.csv over the run, at most
   int frames = 20;             // VTK frames over the run
   OutputSpec output;
+  // "domain": the box [x0, y0, x1, y1] a particle's centre must stay in (docs/scenes.md "domain");
+  // absent: derived from the bodies and walls when the run is built (apps/common/case.cpp).
+  std::optional<std::array<double, 4>> domain;
   nlohmann::json resolved;     // every value used, defaults included
 };
 

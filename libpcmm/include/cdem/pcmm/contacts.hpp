@@ -16,8 +16,10 @@ class Travel;
 class CandidateList {
  public:
   // (Re)builds from positions x (2 per particle) and radii r; cutoff for a pair is
-  // r_i + r_j + delta + skin.
-  void build(const std::vector<double>& x, const std::vector<double>& r, double delta, double skin);
+  // r_i + r_j + delta + skin. Particles flagged in `removed` (removal.hpp; one per particle, or
+  // null) have no candidates and are no one's.
+  void build(const std::vector<double>& x, const std::vector<double>& r, double delta, double skin,
+             const char* removed = nullptr);
   // True when some particle has moved more than skin / 2 since the last build (LAMMPS's rule).
   bool needs_rebuild(const std::vector<double>& x) const;
   const std::vector<int>& start() const { return start_; }

@@ -17,6 +17,9 @@ struct ElementRules {
   double min_angle_deg = 30;        // P2: each interior angle in (min, max)
   double max_angle_deg = 150;
   double min_edge_factor = 0.5;     // P3: each edge > factor x the mean radius of its three particles
+  // Per particle, 1 if it was removed from the domain (removal.hpp): no element holds it. Null
+  // while none is.
+  const char* removed = nullptr;
 };
 
 // Conditions P1-P3 for the triangle (a, b, c) at the current positions. They are evaluated from

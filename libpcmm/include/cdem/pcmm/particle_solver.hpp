@@ -19,6 +19,7 @@
 #include "cdem/pcmm/group_gather.hpp"
 #include "cdem/pcmm/particle_overlap.hpp"
 #include "cdem/pcmm/particles.hpp"
+#include "cdem/pcmm/removal.hpp"
 
 namespace cdem::pcmm {
 
@@ -67,6 +68,8 @@ class ParticleSolver final : public Solver {
   // Springs on overlapping pairs (particle_overlap.hpp); none by default.
   void set_overlap_springs(const OverlapSprings& o) { overlap_ = o; }
   const OverlapSprings& overlap_springs() const { return overlap_; }
+  // The domain [x0, y0, x1, y1]: a particle whose centre leaves it is removed (removal.hpp).
+  void set_domain(const std::array<double, 4>& box) { removal_.set_box(box); }
   // Makes these particles' part of the set's outer edge a viscous boundary (particle_dashpots.hpp).
   void add_viscous(const std::vector<int>& particles);
   // Builds the first contacts and elements and lumps the masses from them (docs/method.md 4, P5):
@@ -107,6 +110,8 @@ class ParticleSolver final : public Solver {
   std::vector<double> element_weights() const;
   const std::vector<Dashpot>& dashpots() const { return dashpots_; }
   const Charge* charge() const { return charge_.get(); }
+  // The particles removed from the domain, and when (removal.hpp).
+  const Removal& removal() const { return removal_; }
   // The force groups' triangles (canonical corners), in group order.
   const std::vector<std::array<int, 3>>& group_triangles() const { return groups_.tri; }
   // Each group's opener: the element (in the order of elements().keys()) that opened it.
@@ -169,6 +174,8 @@ class ParticleSolver final : public Solver {
   double overlap_work_ = 0;                    // the overlap springs' work on the particles so far
   double overlap_energy_before_ = 0;           // their stored energy at x(n), this step's start
   double plastic_ = 0;
+  Removal removal_;
+  double particle_strain_energy(int i) const;  // particle i's share of the ledger's strain energy
   template <class A, class S> static void fields(A& a, S& s);  // the checkpoint's (checkpoint.hpp)
 };
 
