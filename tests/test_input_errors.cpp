@@ -620,6 +620,18 @@ TEST(InputErrors, SceneFileNotValidJson) {
   fs::remove(path);
 }
 
+// Rule: a number beyond a double's range ("1e400") is bad JSON too, named with the file and the
+// number. nlohmann reports it as out_of_range rather than parse_error; that escaped as an
+// exception of no known kind and aborted the run (found while writing the scene fuzz harness;
+// fuzz/regressions/scene/number_beyond_double.json).
+TEST(InputErrors, SceneNumberBeyondDouble) {
+  const std::string path = temp_path("overflow.json");
+  std::ofstream(path) << "{\"name\": \"x\", \"materials\": {\"rock\": {\"rho\": 1e400}}}\n";
+  EXPECT_MESSAGE(input_error([&] { (void)cdem::load_scene(path); }), path, "not valid JSON", "1e400");
+  EXPECT_MESSAGE(input_error([&] { (void)cdem::parse_json_text("[-1e400]", "text.json"); }), "text.json", "-1e400");
+  fs::remove(path);
+}
+
 // Rule: a scene file that does not exist is rejected, naming the file.
 TEST(InputErrors, SceneFileMissing) {
   const std::string path = temp_path("no_such_scene.json");

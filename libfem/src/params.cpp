@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "cdem/fem/errors.hpp"
 
@@ -216,14 +217,25 @@ void Params::finish() const {
     }
 }
 
+namespace {
+// nlohmann reports a syntax error as parse_error and a number beyond a double's range ("1e400") as
+// out_of_range; both are the file's fault, so both are InputErrors naming it.
+template <class Source>
+nlohmann::json parse_json(Source&& source, const std::string& file) {
+  try {
+    return nlohmann::json::parse(std::forward<Source>(source), nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": not valid JSON: " + e.what());
+  }
+}
+}  // namespace
+
 nlohmann::json read_json_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the scene file");
-  try {
-    return nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
+  return parse_json(in, path);
 }
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& file) { return parse_json(text, file); }
 
 }  // namespace cdem

@@ -76,5 +76,7 @@ class Params {
 
 // Parses a JSON file (InputError naming the file and line on a syntax error).
 nlohmann::json read_json_file(const std::string& path);
+// The same for a scene held in memory; `file` names it in the messages.
+nlohmann::json parse_json_text(const std::string& text, const std::string& file);
 
 }  // namespace cdem
