@@ -30,6 +30,23 @@ if(CDEM_SANITIZE)
   add_compile_options(${CDEM_SANITIZE_FLAGS})
   add_link_options(${CDEM_SANITIZE_FLAGS})
 endif()
+# libFuzzer harnesses for the readers (fuzz/, docs/testing.md "Fuzzing"): every library is
+# instrumented for the fuzzer's coverage and built with AddressSanitizer and UndefinedBehaviorSanitizer;
+# the harnesses link libFuzzer itself. Clang only: GCC has no libFuzzer. Without it, the harnesses'
+# corpus replays are still built and tested.
+option(CDEM_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
+if(CDEM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CDEM_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++-16 (docs/testing.md)")
+  endif()
+  if(CDEM_SANITIZE)
+    message(FATAL_ERROR "CDEM_FUZZ already builds with the sanitizers; leave CDEM_SANITIZE off")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Dependencies: Debian packages only (scripts/setup.sh installs them).
 find_package(OpenMP REQUIRED)
@@ -52,7 +69,7 @@ include(GNUInstallDirs)
 add_subdirectory(libfem)
 add_subdirectory(libpcmm)
 add_subdirectory(libcoupling)
-if(CDEM_BUILD_APPS OR CDEM_BUILD_TESTS)  # the tests run the case executables
+if(CDEM_BUILD_APPS OR CDEM_BUILD_TESTS OR CDEM_FUZZ)  # the tests run the case executables; the scene harness builds cases
   add_subdirectory(apps)
 endif()
 if(CDEM_BUILD_TESTS)
@@ -61,6 +78,9 @@ if(CDEM_BUILD_TESTS)
   if(benchmark_FOUND)
     add_subdirectory(bench)
   endif()
+endif()
+if(CDEM_BUILD_TESTS OR CDEM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Installation: the headers, the three libraries and a package config with the targets cdem::fem,
