@@ -18,12 +18,15 @@ void Travel::set_patches(const std::vector<double>& x, const std::vector<double>
     rsum += radius[i];
   }
   // Squares of the grid over the bounding box, numbered row by row; a cloud spread far apart
-  // (or not finite) gets at most about one patch per particle.
+  // (or not finite) gets at most one square per particle. The squares are counted as the grid
+  // has them, whole squares per axis: a cloud far longer than wide would otherwise have a product
+  // of sides within bounds while one axis alone needs billions of squares.
   double side = n > 0 ? kPatchDiameters * 2 * rsum / n : 1;
   int nx = 1, ny = 1;
   if (n > 0 && std::isfinite(xmax - xmin) && std::isfinite(ymax - ymin) && side > 0) {
-    while ((xmax - xmin) / side * ((ymax - ymin) / side) > n) side *= 2;
-    nx = 1 + static_cast<int>((xmax - xmin) / side), ny = 1 + static_cast<int>((ymax - ymin) / side);
+    const auto squares = [&](double w) { return std::floor(w / side) + 1; };
+    while (squares(xmax - xmin) * squares(ymax - ymin) > n) side *= 2;
+    nx = static_cast<int>(squares(xmax - xmin)), ny = static_cast<int>(squares(ymax - ymin));
   }
   patch_of_.assign(n, 0);
   std::vector<int> count(static_cast<std::size_t>(nx) * ny + 1, 0);
