@@ -438,6 +438,10 @@ TEST_F(ReadParticles, RejectsBadInput) {
   expect_error("empty_field.csv", "x,y,r\n0,,1\n", 2, "y");
   expect_error("zero.csv", "x,y,r\n0,0,1\n1,1,0\n", 3, "r must be > 0");
   expect_error("negative.csv", "x,y,r\n# c\n1,1,-2\n", 3, "r must be > 0");
+  // Finite but beyond kMaxLength: 2 r overflowed to Inf in the overlap check's grid (the particle
+  // fuzz campaign, fuzz/regressions/particles/radius_1e308_overflows_grid.csv).
+  expect_error("huge_r.csv", "x,y,r\n0,0,0.2\n0,0,1e308\n", 3, "r must be at most 1e100");
+  expect_error("huge_x.csv", "x,y,r\n-1e101,0,1\n", 2, "x must be at most 1e100");
 }
 
 }  // namespace

@@ -64,6 +64,7 @@
 #include <vector>
 
 #include "cdem/fem/errors.hpp"
+#include "cdem/fem/limits.hpp"
 #include "cdem/pcmm/band_order.hpp"
 
 // Bit-reproducibility across machines also needs a*b + c rounded twice, as written: forbid the
@@ -656,6 +657,9 @@ std::vector<Disc> read_particles(const std::string& path) {
       if (!parse_number(f[k], v[k]))
         fail(line, std::string(names[k]) + " is not a finite number: `" + std::string(f[k]) + "`");
     if (!(v[2] > 0)) fail(line, "r must be > 0, found " + std::string(f[2]));
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(v[k]) > kMaxLength)
+        fail(line, std::string(names[k]) + " must be at most 1e100 in magnitude (limits.hpp), found " + std::string(f[k]));
     d.push_back({v[0], v[1], v[2]});
   }
   if (in.bad()) fail(line, "read error");
