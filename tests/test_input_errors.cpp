@@ -632,6 +632,26 @@ TEST(InputErrors, SceneNumberBeyondDouble) {
   fs::remove(path);
 }
 
+// Rule: a contact whose softer body is an explosive block (no modulus: K = G = 0) and that gives
+// no K_n is rejected, naming the file, the contact and the key; it was refused only by the
+// contact set, as "contacts 'c': K_n must be > 0", without the file or the cause (found by the
+// scene fuzz harness's seed fuzz/corpus/scene/explosive_block.json without its K_n).
+TEST(InputErrors, ContactWithExplosiveBlockNeedsKn) {
+  json j = wave_bar();
+  j.erase("models");
+  j["materials"]["tnt"] = {{"model", "jwl"}, {"rho", 1630}, {"A", 371.2e9}, {"B", 3.2e9}, {"R1", 4.2},
+                           {"R2", 0.95},     {"w", 0.3},    {"E0", 7.0e9},  {"D", 6930}};
+  j["blocks"].push_back(json::parse(R"({"name": "charge", "material": "tnt",
+      "mesh": {"rectangle": {"origin": [-0.2, 0], "size": [0.2, 0.2], "cells": [1, 1]}}})"));
+  j["charges"] = json::array({{{"body", "charge"}, {"material", "tnt"}, {"detonation", {-0.1, 0.1}}}});
+  j["contacts"] = json::array({{{"name", "c"}, {"points", {"charge"}}, {"edges", {"bar"}}}});
+  EXPECT_MESSAGE(case_run_error(j), "bad.json", "contact 'c'", "'K_n'", "'tnt'");
+  j["contacts"][0]["K_n"] = 1e10;
+  cdem::CaseOptions opts;
+  opts.name = "wave_bar";
+  EXPECT_NO_THROW(cdem::CaseRun(opts, cdem::parse_scene(j, "bad.json")));
+}
+
 // Rule: a scene file that does not exist is rejected, naming the file.
 TEST(InputErrors, SceneFileMissing) {
   const std::string path = temp_path("no_such_scene.json");

@@ -116,6 +116,11 @@ coupling::ContactLaw contact_law(const Scene& s, const ContactSpec& c) {
   }
   for (const auto& n : c.edges) consider(n);
   coupling::ContactLaw law = coupling::default_contact_law(*soft, c.C, c.T, c.phi_deg, vertices);
+  // An explosive's products have no modulus of their own (K = G = 0, jwl.hpp): a contact with an
+  // explosive block as its softer body has no default stiffness.
+  if (!(c.kn > 0) && !(law.kn > 0))
+    throw InputError(s.file + ": contact '" + c.name + "' needs 'K_n': its softer material '" + soft->name +
+                     "' has no stiffness to take the default from (K + 4G/3 = 0)");
   if (c.kn > 0) law.kn = c.kn;
   if (c.ks >= 0) law.ks = c.ks;
   law.area = c.area;
