@@ -222,6 +222,25 @@ TEST_F(VtkIo, RejectsMissingUnknownAndUnreadableFilesNamingThePath) {
   }
 }
 
+// A legacy file with a FIELD section in its dataset is refused before VTK reads it: VTK 9.1's
+// reader calls Delete on the field data it failed to read, a null pointer, and crashed the process
+// (the mesh fuzz campaign; fuzz/regressions/mesh/legacy_bad_field_crashes_vtk.vtk). A FIELD
+// keyword in the title line or inside POINT_DATA is no dataset FIELD section.
+TEST_F(VtkIo, RefusesLegacyDatasetFieldNamingThePath) {
+  const std::string crash = file("bad_field.vtk");
+  std::ofstream(crash) << "# vtk DataFile Version 4.0\ntwo triangles\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                          "fieldS 9 double 0\n0 2 3\nCELL_TYPES 2\n5\n5\n";
+  std::string msg = message_of<cdem::InputError>([&] { cdem::read_mesh(crash); });
+  EXPECT_NE(msg.find(crash), std::string::npos) << msg;
+  EXPECT_NE(msg.find("FIELD"), std::string::npos) << msg;
+
+  const std::string title = file("field_in_title.vtk");
+  std::ofstream(title) << "# vtk DataFile Version 3.0\nFIELD in the title\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                          "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n5\n"
+                          "POINT_DATA 3\nFIELD FieldData 1\nt 1 3 double\n0 1 2\n";
+  EXPECT_EQ(cdem::read_mesh(title).num_elements(), 1);
+}
+
 // ---- writing frames ----
 
 TEST_F(VtkIo, WriteVtuFieldsReadBackWithVtk) {

@@ -21,8 +21,9 @@ struct Field {
 // Reads a triangle mesh from .vtu (XML) or .vtk (legacy unstructured grid); 2D, z ignored.
 // Vertex and line cells (the boundary markers mesh generators such as gmsh write) are skipped.
 // A missing or unreadable file, an unknown extension or any other non-triangle cell is an InputError
-// naming the file (and the cell index). Then runs check_mesh(mesh, path), so an inverted or
-// degenerate triangle is rejected with its element index.
+// naming the file (and the cell index), and so is a legacy file with a FIELD section in its dataset
+// (before POINT_DATA and CELL_DATA), on which VTK 9.1's reader can crash (vtk_io.cpp). Then runs
+// check_mesh(mesh, path), so an inverted or degenerate triangle is rejected with its element index.
 TriMesh read_mesh(const std::string& path);
 
 // Writes a triangle mesh (for meshes/ files) as .vtu, without any fields.
