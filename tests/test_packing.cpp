@@ -442,6 +442,9 @@ TEST_F(ReadParticles, RejectsBadInput) {
   // fuzz campaign, fuzz/regressions/particles/radius_1e308_overflows_grid.csv).
   expect_error("huge_r.csv", "x,y,r\n0,0,0.2\n0,0,1e308\n", 3, "r must be at most 1e100");
   expect_error("huge_x.csv", "x,y,r\n-1e101,0,1\n", 2, "x must be at most 1e100");
+  // A denormal radius: 1 / cell overflowed in the contact search's grid, 0 * Inf made a NaN count
+  // (fuzz/regressions/particles/radius_denormal_nan_cells.csv).
+  expect_error("tiny_r.csv", "x,y,r\n5,0,4.9e-324\n", 2, "r must be at least 1e-100");
 }
 
 }  // namespace

@@ -657,6 +657,7 @@ std::vector<Disc> read_particles(const std::string& path) {
       if (!parse_number(f[k], v[k]))
         fail(line, std::string(names[k]) + " is not a finite number: `" + std::string(f[k]) + "`");
     if (!(v[2] > 0)) fail(line, "r must be > 0, found " + std::string(f[2]));
+    if (v[2] < kMinRadius) fail(line, "r must be at least 1e-100 (limits.hpp), found " + std::string(f[2]));
     for (int k = 0; k < 3; ++k)
       if (std::abs(v[k]) > kMaxLength)
         fail(line, std::string(names[k]) + " must be at most 1e100 in magnitude (limits.hpp), found " + std::string(f[k]));

@@ -7,5 +7,9 @@
 namespace cdem {
 
 inline constexpr double kMaxLength = 1e100;
+// The smallest radius an input may give (m): below it the reciprocals the contact search takes
+// (1 / cell, of a few radii) overflow to Inf, and 0 * Inf is a NaN cell count (a radius of
+// 4.9e-324 in the particle fuzz campaign).
+inline constexpr double kMinRadius = 1e-100;
 
 }  // namespace cdem

@@ -37,8 +37,9 @@ std::vector<Disc> random_packing(double x0, double y0, double Lx, double Ly, dou
                                  std::uint64_t seed, double overlap_tol = 1e-3);
 
 // Reads discs from a CSV file with header `x,y,r`; blank lines and `#` comments are skipped.
-// A missing file, a bad header, a field that is not a finite number, r <= 0, or a value beyond
-// kMaxLength (cdem/fem/limits.hpp) is an InputError naming the file and the line (`path:line: what`).
+// A missing file, a bad header, a field that is not a finite number, r <= 0, r below kMinRadius or
+// a value beyond kMaxLength (cdem/fem/limits.hpp) is an InputError naming the file and the line
+// (`path:line: what`).
 std::vector<Disc> read_particles(const std::string& path);
 
 // The largest overlap between two discs, as a fraction of ri + rj, and the pair (for checks and
