@@ -12,7 +12,7 @@ seconds=${2:-3600}
 logs=${3:-fuzz-logs}
 mkdir -p "$logs/$h/corpus" "$logs/$h/artifacts"
 export OMP_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1:fast_unwind_on_malloc=0
 export UBSAN_OPTIONS=halt_on_error=1:abort_on_error=1:print_stacktrace=1:suppressions=$PWD/tests/sanitizers/ubsan.supp
 export LSAN_OPTIONS=suppressions=$PWD/tests/sanitizers/lsan.supp
 # Suppressions match function names, so the runtime must find a symbolizer: clang 16's does not
