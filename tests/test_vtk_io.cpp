@@ -241,6 +241,33 @@ TEST_F(VtkIo, RefusesLegacyDatasetFieldNamingThePath) {
   EXPECT_EQ(cdem::read_mesh(title).num_elements(), 1);
 }
 
+// Legacy files whose counts VTK 9.1's reader trusts are refused before it reads them: CELLS whose
+// cell sizes do not add up to its size (VTK read "CELLS 2 0" into an empty buffer, and copied past
+// the end of a short one), CELL_TYPES counting other cells than CELLS, and counts the file is too
+// short to hold (VTK allocated 3.3 GB for one). The mesh fuzz campaign crashed VTK on each
+// (fuzz/regressions/mesh/legacy_*.vtk). The same mesh, well formed, reads.
+TEST_F(VtkIo, RefusesLegacyCountsVtkWouldTrust) {
+  const std::string head = "# vtk DataFile Version 3.0\ntwo triangles\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                           "POINTS 4 double\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"CELLS 2 0\n3 0 1 2\n3 0 2 3\nCELL_TYPES 2\n5\n5\n", "CELLS"},
+      {"CELLS 2 8\n3 0 1 2\n7 0 2 3\nCELL_TYPES 2\n5\n5\n", "cell 1 of CELLS"},
+      {"CELLS 2 8\n3 0 1 2\n3 0 2\nCELL_TYPES 2\n5\n5\n", "fewer than its 8"},
+      {"CELLS 2 8\n3 0 1 2\n3 0 2 3\nCELL_TYPES 3\n5\n5\n5\n", "CELL_TYPES counts 3 cells, CELLS 2"},
+      {"CELL_TYPES 366836529126930237\n5\n", "366836529126930237"},
+  };
+  for (std::size_t k = 0; k < bad.size(); ++k) {
+    const std::string path = file("bad_" + std::to_string(k) + ".vtk");
+    std::ofstream(path) << head << bad[k].first;
+    const std::string msg = message_of<cdem::InputError>([&] { cdem::read_mesh(path); });
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_NE(msg.find(bad[k].second), std::string::npos) << msg;
+  }
+  const std::string good = file("good.vtk");
+  std::ofstream(good) << head << "CELLS 2 8\n3 0 1 2\n3 0 2 3\nCELL_TYPES 2\n5\n5\n";
+  EXPECT_EQ(cdem::read_mesh(good).num_elements(), 2);
+}
+
 // ---- writing frames ----
 
 TEST_F(VtkIo, WriteVtuFieldsReadBackWithVtk) {

@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <new>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -30,6 +31,7 @@
 #include <utility>
 
 #include "cdem/fem/errors.hpp"
+#include "vtk_legacy_check.hpp"
 
 namespace cdem {
 namespace {
@@ -119,25 +121,15 @@ TriMesh to_tri_mesh(vtkUnstructuredGrid* grid, const std::string& path) {
   return mesh;
 }
 
-// VTK 9.1's legacy reader (vtkUnstructuredGridReader::ReadMeshSimple) reads a FIELD section of the
-// dataset, before its point and cell data, and calls Delete on what it read without checking it:
-// a FIELD section it cannot read crashes it on a null pointer (the mesh fuzz campaign,
-// fuzz/regressions/mesh/legacy_bad_field_crashes_vtk.vtk). read_mesh keeps no data arrays, so a
-// legacy file with such a section is refused before VTK sees it. Keywords are found as VTK finds
-// them: whitespace-separated words after the two header lines, compared in lower case by prefix.
-void refuse_legacy_dataset_field(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string word;
-  for (int line = 0; line < 2 && std::getline(in, word); ++line) {
-  }
-  bool dataset = false;
-  while (in >> word) {
-    std::transform(word.begin(), word.end(), word.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (word.starts_with("point_data") || word.starts_with("cell_data")) return;
-    if (word.starts_with("dataset")) dataset = true;
-    else if (dataset && word.starts_with("field"))
-      throw InputError(path + ": a FIELD section in the dataset, before its POINT_DATA and CELL_DATA, is not "
-                       "supported in legacy .vtk meshes (VTK 9.1's reader fails on some); remove it or use .vtu");
+// Runs a reader. The counts a file declares size VTK's arrays, and some of its allocations throw
+// std::bad_alloc rather than report: a .vtu declaring 1.1e17 cell offsets did (the mesh fuzz
+// campaign, fuzz/regressions/mesh/xml_huge_count_allocation.vtu). That is the file's fault.
+template <class Reader>
+void update(Reader& reader, const ErrorCatcher& errors, const std::string& path) {
+  try {
+    reader->Update();
+  } catch (const std::bad_alloc&) {
+    throw InputError(path + ": cannot read the mesh: it declares more data than memory holds" + because(errors));
   }
 }
 
@@ -246,7 +238,7 @@ TriMesh read_mesh(const std::string& path) {
     if (!reader->CanReadFile(path.c_str()))
       throw InputError(path + ": not a VTK XML UnstructuredGrid file");
     reader->SetFileName(path.c_str());
-    reader->Update();
+    update(reader, *errors, path);
     if (errors->seen || reader->GetErrorCode() != 0 || !reader->GetOutput())
       throw InputError(path + ": cannot read the mesh" + because(*errors));
     mesh = to_tri_mesh(reader->GetOutput(), path);
@@ -257,8 +249,8 @@ TriMesh read_mesh(const std::string& path) {
     reader->SetFileName(path.c_str());
     if (!reader->IsFileUnstructuredGrid())
       throw InputError(path + ": not a legacy VTK UNSTRUCTURED_GRID file" + because(*errors));
-    refuse_legacy_dataset_field(path);
-    reader->Update();
+    check_legacy_mesh_file(path);
+    update(reader, *errors, path);
     if (errors->seen || reader->GetErrorCode() != 0 || !reader->GetOutput())
       throw InputError(path + ": cannot read the mesh" + because(*errors));
     mesh = to_tri_mesh(reader->GetOutput(), path);

@@ -21,8 +21,9 @@ struct Field {
 // Reads a triangle mesh from .vtu (XML) or .vtk (legacy unstructured grid); 2D, z ignored.
 // Vertex and line cells (the boundary markers mesh generators such as gmsh write) are skipped.
 // A missing or unreadable file, an unknown extension or any other non-triangle cell is an InputError
-// naming the file (and the cell index), and so is a legacy file with a FIELD section in its dataset
-// (before POINT_DATA and CELL_DATA), on which VTK 9.1's reader can crash (vtk_io.cpp). Then runs
+// naming the file (and the cell index), and so is a legacy file with one of the malformed sections
+// on which VTK 9.1's reader crashes (a dataset FIELD, counts the file cannot hold, cells that do
+// not add up: vtk_legacy_check.hpp). Then runs
 // check_mesh(mesh, path), so an inverted or degenerate triangle is rejected with its element index.
 TriMesh read_mesh(const std::string& path);
 
