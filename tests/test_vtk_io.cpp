@@ -255,6 +255,8 @@ TEST_F(VtkIo, RefusesLegacyCountsVtkWouldTrust) {
       {"CELLS 2 8\n3 0 1 2\n3 0 2\nCELL_TYPES 2\n5\n5\n", "fewer than its 8"},
       {"CELLS 2 8\n3 0 1 2\n3 0 2 3\nCELL_TYPES 3\n5\n5\n5\n", "CELL_TYPES counts 3 cells, CELLS 2"},
       {"CELL_TYPES 366836529126930237\n5\n", "366836529126930237"},
+      // Read as VTK reads an int, "-0.3" is a size of 0 (a later campaign's input).
+      {"CELLS 2 -0.3\n3 0 1 2\n3 0 2 3\nCELL_TYPES 2\n5\n5\n", "cell 0 of CELLS does not fit in its 0"},
   };
   for (std::size_t k = 0; k < bad.size(); ++k) {
     const std::string path = file("bad_" + std::to_string(k) + ".vtk");

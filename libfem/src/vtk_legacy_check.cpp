@@ -63,22 +63,15 @@ class LegacyWalk {
   [[noreturn]] void fail(const std::string& what) const { throw InputError(path_ + ": " + what); }
 
   bool word(std::string& w) {
-    if (!pending_.empty()) {
-      w.swap(pending_);
-      pending_.clear();
-    } else if (!(in_ >> w)) {
-      return false;
-    }
+    if (!(in_ >> w)) return false;
     std::transform(w.begin(), w.end(), w.begin(), [](unsigned char c) { return std::tolower(c); });
     return true;
   }
+  // Numbers are read as VTK reads them, with the stream's operator>>: "-0.33" is the count 0,
+  // and ".33" is left for the next read.
   bool count(const char* what, long long& n) {
-    std::string w;
-    if (!word(w)) return false;
-    char* end = nullptr;
-    n = std::strtoll(w.c_str(), &end, 10);
-    if (end == w.c_str() || *end != '\0') return false;  // VTK reports what it cannot read
-    if (n < 0) fail(std::string(what) + " count " + w + " is negative");
+    if (!(in_ >> n)) return false;  // VTK reports what it cannot read
+    if (n < 0) fail(std::string(what) + " count " + std::to_string(n) + " is negative");
     return true;
   }
   // A section of `values` numbers of `width` bytes each (binary) or of at least two characters
@@ -104,17 +97,13 @@ class LegacyWalk {
       in_.seekg(values * width, std::ios::cur);
       return static_cast<bool>(in_);
     }
-    // VTK stops at a word that is no number, warns, and reads it as the next keyword.
-    std::string w;
-    for (long long i = 0; i < values; ++i) {
-      if (!(in_ >> w)) return false;
-      char* end = nullptr;
-      std::strtod(w.c_str(), &end);
-      if (end == w.c_str() || *end != '\0') {
-        pending_ = w;
+    // VTK stops at what is no number, warns, and reads on from there for the next keyword.
+    double x;
+    for (long long i = 0; i < values; ++i)
+      if (!(in_ >> x)) {
+        in_.clear();
         return true;
       }
-    }
     return true;
   }
 
@@ -147,11 +136,10 @@ class LegacyWalk {
         x = static_cast<std::int32_t>(std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 | std::uint32_t(b[2]) << 8 | b[3]);
       }
     } else {
-      std::string w;
       for (auto& x : v) {
-        char* end = nullptr;
-        if (!(in_ >> w) || (x = std::strtoll(w.c_str(), &end, 10), end == w.c_str() || *end != '\0'))
-          fail("the CELLS section holds fewer than its " + std::to_string(size) + " integers");
+        int k = 0;  // VTK reads the legacy cells as int
+        if (!(in_ >> k)) fail("the CELLS section holds fewer than its " + std::to_string(size) + " integers");
+        x = k;
       }
     }
     long long at = 0;
@@ -176,7 +164,6 @@ class LegacyWalk {
 
   std::string path_;
   std::ifstream in_;
-  std::string pending_;  // a word read ahead, to be read again as a keyword
   double bytes_ = 0;
   int version_ = 0;
   bool binary_ = false;
