@@ -122,8 +122,8 @@ TriMesh to_tri_mesh(vtkUnstructuredGrid* grid, const std::string& path) {
 }
 
 // Runs a reader. The counts a file declares size VTK's arrays, and some of its allocations throw
-// std::bad_alloc rather than report: a .vtu declaring 1.1e17 cell offsets did (the mesh fuzz
-// campaign, fuzz/regressions/mesh/xml_huge_count_allocation.vtu). That is the file's fault.
+// std::bad_alloc rather than report (a .vtu declaring 1.1e17 cell offsets:
+// fuzz/regressions/mesh/xml_huge_count_allocation.vtu). That is the file's fault.
 template <class Reader>
 void update(Reader& reader, const ErrorCatcher& errors, const std::string& path) {
   try {

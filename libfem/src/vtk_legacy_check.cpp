@@ -15,8 +15,8 @@
 // VTK 9.1's legacy reader (vtkUnstructuredGridReader::ReadMeshSimple, vtkDataReader) trusts the
 // counts a file declares: it calls Delete on a FIELD section it failed to read (a null pointer),
 // reads "CELLS 2 0" into an empty buffer, copies cells past the end of a CELLS section whose cell
-// sizes exceed it, and allocates what CELL_TYPES declares. The mesh fuzz campaign crashed it all
-// these ways (fuzz/regressions/mesh/legacy_*.vtk). This walk reads the file as that reader does
+// sizes exceed it, and allocates what CELL_TYPES declares (an input for each:
+// fuzz/regressions/mesh/legacy_*.vtk). This walk reads the file as that reader does
 // (whitespace-separated words after the two header lines, keywords in lower case by prefix; a
 // binary section after the rest of its keyword's line, big-endian) and refuses those sections.
 namespace cdem {

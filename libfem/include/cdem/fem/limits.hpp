@@ -8,8 +8,8 @@ namespace cdem {
 
 inline constexpr double kMaxLength = 1e100;
 // The smallest radius an input may give (m): below it the reciprocals the contact search takes
-// (1 / cell, of a few radii) overflow to Inf, and 0 * Inf is a NaN cell count (a radius of
-// 4.9e-324 in the particle fuzz campaign).
+// (1 / cell, of a few radii) overflow to Inf, and 0 * Inf is a NaN cell count
+// (fuzz/regressions/particles/radius_denormal_nan_cells.csv).
 inline constexpr double kMinRadius = 1e-100;
 
 }  // namespace cdem
