@@ -270,6 +270,23 @@ TEST_F(VtkIo, RefusesLegacyCountsVtkWouldTrust) {
   EXPECT_EQ(cdem::read_mesh(good).num_elements(), 2);
 }
 
+// A .vtu array declaring an absurd NumberOfComponents is refused before VTK's reader walks every
+// component's name (it held it for minutes; fuzz/regressions/mesh/xml_components_hang.vtu); a
+// plausible count is left to VTK.
+TEST_F(VtkIo, RefusesAbsurdComponentCount) {
+  const std::string path = file("components.vtu");
+  cdem::write_mesh(path, cdem::rectangle_mesh(0, 0, 1, 1, 1, 1, cdem::MeshPattern::regular));
+  std::string text = slurp(path);
+  const std::string three = "NumberOfComponents=\"3\"";
+  ASSERT_NE(text.find(three), std::string::npos);
+  EXPECT_EQ(cdem::read_mesh(path).num_elements(), 2);
+  text.replace(text.find(three), three.size(), "NumberOfComponents=\" 33333333333333333333333\"");
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+  const std::string msg = message_of<cdem::InputError>([&] { cdem::read_mesh(path); });
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("NumberOfComponents"), std::string::npos) << msg;
+}
+
 // ---- writing frames ----
 
 TEST_F(VtkIo, WriteVtuFieldsReadBackWithVtk) {

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <new>
 #include <set>
@@ -119,6 +120,32 @@ TriMesh to_tri_mesh(vtkUnstructuredGrid* grid, const std::string& path) {
     mesh.tri.push_back({static_cast<int>(pts[0]), static_cast<int>(pts[1]), static_cast<int>(pts[2])});
   }
   return mesh;
+}
+
+// VTK 9.1's XML reader (vtkXMLReader::CreateArray) looks up a ComponentName attribute for every one
+// of a DataArray's NumberOfComponents before it reads a value, so NumberOfComponents="333...3"
+// held it for minutes (fuzz/regressions/mesh/xml_components_hang.vtu). No array of a mesh file
+// needs more than kMaxComponents: more is refused before VTK reads the file. The attribute is
+// found in the file's text as VTK's parser gives it (either quote, blanks and a sign before the
+// digits); a match inside appended binary data can only refuse a file, never let one through.
+constexpr long long kMaxComponents = 1000000;
+
+void check_xml_components(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  static const std::string key = "NumberOfComponents=";
+  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+    std::size_t i = at + key.size();
+    if (i >= text.size() || (text[i] != '"' && text[i] != '\'')) continue;
+    ++i;
+    while (i < text.size() && (std::isspace(static_cast<unsigned char>(text[i])) || text[i] == '+')) ++i;
+    long long c = 0;
+    for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])) && c <= kMaxComponents; ++i)
+      c = 10 * c + (text[i] - '0');
+    if (c > kMaxComponents)
+      throw InputError(path + ": a DataArray declares more than " + std::to_string(kMaxComponents) +
+                       " components (NumberOfComponents), which no mesh file needs");
+  }
 }
 
 // Runs a reader. The counts a file declares size VTK's arrays, and some of its allocations throw
@@ -237,6 +264,7 @@ TriMesh read_mesh(const std::string& path) {
     // is named as such rather than failing somewhere inside the parser.
     if (!reader->CanReadFile(path.c_str()))
       throw InputError(path + ": not a VTK XML UnstructuredGrid file");
+    check_xml_components(path);
     reader->SetFileName(path.c_str());
     update(reader, *errors, path);
     if (errors->seen || reader->GetErrorCode() != 0 || !reader->GetOutput())

@@ -23,7 +23,8 @@ struct Field {
 // A missing or unreadable file, an unknown extension or any other non-triangle cell is an InputError
 // naming the file (and the cell index), and so is a legacy file with one of the malformed sections
 // on which VTK 9.1's reader crashes (a dataset FIELD, counts the file cannot hold, cells that do
-// not add up: vtk_legacy_check.hpp). Then runs
+// not add up: vtk_legacy_check.hpp), and a .vtu array of more than a million components (VTK's
+// reader walks them all: vtk_io.cpp). Then runs
 // check_mesh(mesh, path), so an inverted or degenerate triangle is rejected with its element index.
 TriMesh read_mesh(const std::string& path);
 
