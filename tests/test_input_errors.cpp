@@ -619,6 +619,38 @@ TEST(InputErrors, SceneFileNotValidJson) {
   fs::remove(path);
 }
 
+// Rule: a number beyond a double's range ("1e400") is bad JSON too, named with the file and the
+// number. nlohmann reports it as out_of_range rather than parse_error; that escaped as an
+// exception of no known kind and aborted the run (found while writing the scene fuzz harness;
+// fuzz/regressions/scene/number_beyond_double.json).
+TEST(InputErrors, SceneNumberBeyondDouble) {
+  const std::string path = temp_path("overflow.json");
+  std::ofstream(path) << "{\"name\": \"x\", \"materials\": {\"rock\": {\"rho\": 1e400}}}\n";
+  EXPECT_MESSAGE(input_error([&] { (void)cdem::load_scene(path); }), path, "not valid JSON", "1e400");
+  EXPECT_MESSAGE(input_error([&] { (void)cdem::parse_json_text("[-1e400]", "text.json"); }), "text.json", "-1e400");
+  fs::remove(path);
+}
+
+// Rule: a contact whose softer body is an explosive block (no modulus: K = G = 0) and that gives
+// no K_n is rejected, naming the file, the contact and the key; it was refused only by the
+// contact set, as "contacts 'c': K_n must be > 0", without the file or the cause (found by the
+// scene fuzz harness's seed fuzz/corpus/scene/explosive_block.json without its K_n).
+TEST(InputErrors, ContactWithExplosiveBlockNeedsKn) {
+  json j = wave_bar();
+  j.erase("models");
+  j["materials"]["tnt"] = {{"model", "jwl"}, {"rho", 1630}, {"A", 371.2e9}, {"B", 3.2e9}, {"R1", 4.2},
+                           {"R2", 0.95},     {"w", 0.3},    {"E0", 7.0e9},  {"D", 6930}};
+  j["blocks"].push_back(json::parse(R"({"name": "charge", "material": "tnt",
+      "mesh": {"rectangle": {"origin": [-0.2, 0], "size": [0.2, 0.2], "cells": [1, 1]}}})"));
+  j["charges"] = json::array({{{"body", "charge"}, {"material", "tnt"}, {"detonation", {-0.1, 0.1}}}});
+  j["contacts"] = json::array({{{"name", "c"}, {"points", {"charge"}}, {"edges", {"bar"}}}});
+  EXPECT_MESSAGE(case_run_error(j), "bad.json", "contact 'c'", "'K_n'", "'tnt'");
+  j["contacts"][0]["K_n"] = 1e10;
+  cdem::CaseOptions opts;
+  opts.name = "wave_bar";
+  EXPECT_NO_THROW(cdem::CaseRun(opts, cdem::parse_scene(j, "bad.json")));
+}
+
 // Rule: a scene file that does not exist is rejected, naming the file.
 TEST(InputErrors, SceneFileMissing) {
   const std::string path = temp_path("no_such_scene.json");

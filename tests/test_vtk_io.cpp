@@ -223,6 +223,71 @@ TEST_F(VtkIo, RejectsMissingUnknownAndUnreadableFilesNamingThePath) {
   }
 }
 
+// A legacy file with a FIELD section in its dataset is refused before VTK reads it: VTK 9.1's
+// reader calls Delete on the field data it failed to read, a null pointer, and crashed the process
+// (the mesh fuzz campaign; fuzz/regressions/mesh/legacy_bad_field_crashes_vtk.vtk). A FIELD
+// keyword in the title line or inside POINT_DATA is no dataset FIELD section.
+TEST_F(VtkIo, RefusesLegacyDatasetFieldNamingThePath) {
+  const std::string crash = file("bad_field.vtk");
+  std::ofstream(crash) << "# vtk DataFile Version 4.0\ntwo triangles\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                          "fieldS 9 double 0\n0 2 3\nCELL_TYPES 2\n5\n5\n";
+  std::string msg = message_of<cdem::InputError>([&] { cdem::read_mesh(crash); });
+  EXPECT_NE(msg.find(crash), std::string::npos) << msg;
+  EXPECT_NE(msg.find("FIELD"), std::string::npos) << msg;
+
+  const std::string title = file("field_in_title.vtk");
+  std::ofstream(title) << "# vtk DataFile Version 3.0\nFIELD in the title\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                          "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\nCELL_TYPES 1\n5\n"
+                          "POINT_DATA 3\nFIELD FieldData 1\nt 1 3 double\n0 1 2\n";
+  EXPECT_EQ(cdem::read_mesh(title).num_elements(), 1);
+}
+
+// Legacy files whose counts VTK 9.1's reader trusts are refused before it reads them: CELLS whose
+// cell sizes do not add up to its size (VTK read "CELLS 2 0" into an empty buffer, and copied past
+// the end of a short one), CELL_TYPES counting other cells than CELLS, and counts the file is too
+// short to hold (VTK allocated 3.3 GB for one). The mesh fuzz campaign crashed VTK on each
+// (fuzz/regressions/mesh/legacy_*.vtk). The same mesh, well formed, reads.
+TEST_F(VtkIo, RefusesLegacyCountsVtkWouldTrust) {
+  const std::string head = "# vtk DataFile Version 3.0\ntwo triangles\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                           "POINTS 4 double\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"CELLS 2 0\n3 0 1 2\n3 0 2 3\nCELL_TYPES 2\n5\n5\n", "CELLS"},
+      {"CELLS 2 8\n3 0 1 2\n7 0 2 3\nCELL_TYPES 2\n5\n5\n", "cell 1 of CELLS"},
+      {"CELLS 2 8\n3 0 1 2\n3 0 2\nCELL_TYPES 2\n5\n5\n", "fewer than its 8"},
+      {"CELLS 2 8\n3 0 1 2\n3 0 2 3\nCELL_TYPES 3\n5\n5\n5\n", "CELL_TYPES counts 3 cells, CELLS 2"},
+      {"CELL_TYPES 366836529126930237\n5\n", "366836529126930237"},
+      // Read as VTK reads an int, "-0.3" is a size of 0 (a later campaign's input).
+      {"CELLS 2 -0.3\n3 0 1 2\n3 0 2 3\nCELL_TYPES 2\n5\n5\n", "cell 0 of CELLS does not fit in its 0"},
+  };
+  for (std::size_t k = 0; k < bad.size(); ++k) {
+    const std::string path = file("bad_" + std::to_string(k) + ".vtk");
+    std::ofstream(path) << head << bad[k].first;
+    const std::string msg = message_of<cdem::InputError>([&] { cdem::read_mesh(path); });
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_NE(msg.find(bad[k].second), std::string::npos) << msg;
+  }
+  const std::string good = file("good.vtk");
+  std::ofstream(good) << head << "CELLS 2 8\n3 0 1 2\n3 0 2 3\nCELL_TYPES 2\n5\n5\n";
+  EXPECT_EQ(cdem::read_mesh(good).num_elements(), 2);
+}
+
+// A .vtu array declaring an absurd NumberOfComponents is refused before VTK's reader walks every
+// component's name (it held it for minutes; fuzz/regressions/mesh/xml_components_hang.vtu); a
+// plausible count is left to VTK.
+TEST_F(VtkIo, RefusesAbsurdComponentCount) {
+  const std::string path = file("components.vtu");
+  cdem::write_mesh(path, cdem::rectangle_mesh(0, 0, 1, 1, 1, 1, cdem::MeshPattern::regular));
+  std::string text = slurp(path);
+  const std::string three = "NumberOfComponents=\"3\"";
+  ASSERT_NE(text.find(three), std::string::npos);
+  EXPECT_EQ(cdem::read_mesh(path).num_elements(), 2);
+  text.replace(text.find(three), three.size(), "NumberOfComponents=\" 33333333333333333333333\"");
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+  const std::string msg = message_of<cdem::InputError>([&] { cdem::read_mesh(path); });
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("NumberOfComponents"), std::string::npos) << msg;
+}
+
 // ---- writing frames ----
 
 TEST_F(VtkIo, WriteVtuFieldsReadBackWithVtk) {

@@ -22,7 +22,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
+#include <new>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -30,6 +32,7 @@
 #include <utility>
 
 #include "cdem/fem/errors.hpp"
+#include "vtk_legacy_check.hpp"
 
 namespace cdem {
 namespace {
@@ -117,6 +120,44 @@ TriMesh to_tri_mesh(vtkUnstructuredGrid* grid, const std::string& path) {
     mesh.tri.push_back({static_cast<int>(pts[0]), static_cast<int>(pts[1]), static_cast<int>(pts[2])});
   }
   return mesh;
+}
+
+// VTK 9.1's XML reader (vtkXMLReader::CreateArray) looks up a ComponentName attribute for every one
+// of a DataArray's NumberOfComponents before it reads a value, so NumberOfComponents="333...3"
+// held it for minutes (fuzz/regressions/mesh/xml_components_hang.vtu). No array of a mesh file
+// needs more than kMaxComponents: more is refused before VTK reads the file. The attribute is
+// found in the file's text as VTK's parser gives it (either quote, blanks and a sign before the
+// digits); a match inside appended binary data can only refuse a file, never let one through.
+constexpr long long kMaxComponents = 1000000;
+
+void check_xml_components(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  static const std::string key = "NumberOfComponents=";
+  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+    std::size_t i = at + key.size();
+    if (i >= text.size() || (text[i] != '"' && text[i] != '\'')) continue;
+    ++i;
+    while (i < text.size() && (std::isspace(static_cast<unsigned char>(text[i])) || text[i] == '+')) ++i;
+    long long c = 0;
+    for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])) && c <= kMaxComponents; ++i)
+      c = 10 * c + (text[i] - '0');
+    if (c > kMaxComponents)
+      throw InputError(path + ": a DataArray declares more than " + std::to_string(kMaxComponents) +
+                       " components (NumberOfComponents), which no mesh file needs");
+  }
+}
+
+// Runs a reader. The counts a file declares size VTK's arrays, and some of its allocations throw
+// std::bad_alloc rather than report (a .vtu declaring 1.1e17 cell offsets:
+// fuzz/regressions/mesh/xml_huge_count_allocation.vtu). That is the file's fault.
+template <class Reader>
+void update(Reader& reader, const ErrorCatcher& errors, const std::string& path) {
+  try {
+    reader->Update();
+  } catch (const std::bad_alloc&) {
+    throw InputError(path + ": cannot read the mesh: it declares more data than memory holds" + because(errors));
+  }
 }
 
 // ---- writing ----
@@ -223,8 +264,9 @@ TriMesh read_mesh(const std::string& path) {
     // is named as such rather than failing somewhere inside the parser.
     if (!reader->CanReadFile(path.c_str()))
       throw InputError(path + ": not a VTK XML UnstructuredGrid file");
+    check_xml_components(path);
     reader->SetFileName(path.c_str());
-    reader->Update();
+    update(reader, *errors, path);
     if (errors->seen || reader->GetErrorCode() != 0 || !reader->GetOutput())
       throw InputError(path + ": cannot read the mesh" + because(*errors));
     mesh = to_tri_mesh(reader->GetOutput(), path);
@@ -235,7 +277,8 @@ TriMesh read_mesh(const std::string& path) {
     reader->SetFileName(path.c_str());
     if (!reader->IsFileUnstructuredGrid())
       throw InputError(path + ": not a legacy VTK UNSTRUCTURED_GRID file" + because(*errors));
-    reader->Update();
+    check_legacy_mesh_file(path);
+    update(reader, *errors, path);
     if (errors->seen || reader->GetErrorCode() != 0 || !reader->GetOutput())
       throw InputError(path + ": cannot read the mesh" + because(*errors));
     mesh = to_tri_mesh(reader->GetOutput(), path);
