@@ -186,11 +186,19 @@ TEST(Cases, ValidateReportsTheCoverOfTheElementSystem) {
   EXPECT_EQ(s.at("validation").at("start").at("inverted"), 0);
 }
 
-// Each executable's default scene, as its --help names it, exists: run with no --scene, every
-// case runs (water_blocks and cdem_run once named scenes that were never written).
+// Each executable's default scene, as its --help names it, exists and runs: with no --scene, each
+// case's quick version (cut to a few steps by --t-end where the quick run is long) exits 0 and
+// writes its summary (water_blocks and cdem_run once named scenes that were never written).
 TEST(Cases, EveryExecutableDefaultSceneExists) {
-  for (const std::string app : {"cdem_run", "gravity_column", "wave_bar", "uniaxial_compression", "blade_soil",
-                                "water_blocks", "contact_burst"}) {
+  const std::pair<std::string, std::string> apps[] = {
+      {"cdem_run", ""},
+      {"gravity_column", "--t-end 1e-3"},         // 8 of its quick run's steps
+      {"wave_bar", ""},
+      {"uniaxial_compression", "--t-end 1e-5"},   // 15 steps
+      {"blade_soil", "--t-end 5e-4"},             // its geostatic stage, then 5 steps
+      {"water_blocks", "--t-end 1e-5"},           // 10 steps at the water's full K
+      {"contact_burst", "--t-end 2e-5"}};         // 5 steps
+  for (const auto& [app, cut] : apps) {
     const fs::path help = fs::temp_directory_path() / ("cdem_help_" + app);
     const std::string cmd = std::string(CDEM_APPS_DIR) + "/" + app + " --help > " + help.string() + " 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
@@ -202,6 +210,12 @@ TEST(Cases, EveryExecutableDefaultSceneExists) {
       if (at != std::string::npos) scene = line.substr(at + skip, line.find(')', at) - at - skip);
     }
     ASSERT_FALSE(scene.empty()) << app << " --help names no default scene";
-    EXPECT_TRUE(fs::exists(fs::path(CDEM_SOURCE_DIR) / scene)) << app << ": default " << scene << " does not exist";
+    ASSERT_TRUE(fs::exists(fs::path(CDEM_SOURCE_DIR) / scene)) << app << ": default " << scene << " does not exist";
+    const fs::path out = fs::temp_directory_path() / ("cdem_default_" + app);
+    fs::remove_all(out);
+    const std::string run = "cd " + std::string(CDEM_SOURCE_DIR) + " && " + CDEM_APPS_DIR + "/" + app + " --quick " +
+                            cut + " --out " + out.string() + " > " + out.string() + ".log 2>&1";
+    ASSERT_EQ(std::system(run.c_str()), 0) << run;
+    EXPECT_TRUE(fs::exists(out / "summary.json")) << app;
   }
 }
