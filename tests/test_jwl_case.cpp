@@ -10,10 +10,10 @@
 
 namespace fs = std::filesystem;
 
-// What must hold whatever the lattice: the burn completes; the pressure below the charge falls
-// with depth (P4 > P5 > P6 > 0: the wave spreads and decays, docs/cases.md E) and is of the paper's
-// order (peaks within a factor 2 of 1369, 931.8, 699.6 MPa); the products did work on the rock;
-// the run is within the default energy guard, 5% (measured 1.2%).
+// What must hold on the quick lattice: the burn completes; the pressure below the charge falls
+// with depth (P4 > P5 > P6 > 0: the wave spreads and decays, docs/cases.md E), its peaks at P4 and
+// P6 within the quick lattice's resolution of the paper's 1369 and 699.6 MPa (below); the products
+// did work on the rock; the run is within the default energy guard, 5% (measured 1.2%).
 // P1's arrival against an independent reference, the rock's P-wave speed: the detonation front
 // reaches the charge's edge at 0.15 m / D = 21.6 us (D 6930 m/s), and the P wave (c_p 3098 m/s of
 // E 20 GPa, nu 0.25, rho 2500) crosses the 0.85 m from there to P1, 1 m from the centre, in
@@ -35,8 +35,15 @@ TEST(Cases, ContactBurstQuick) {
   EXPECT_GT(p4, p5);
   EXPECT_GT(p5, p6);
   EXPECT_GT(p6, 0.0);
-  EXPECT_NEAR(p4, 1369, 0.5 * 1369);
-  EXPECT_NEAR(p6, 699.6, 0.5 * 699.6);
+  // The quick lattice's peaks against the paper's, within what its resolution moves them: a
+  // particle's pressure is the mean over its elements, a cell of one spacing h = 4 cm, and the
+  // charge's edge is placed on the lattice to a spacing too; each moves the sampled depth by up
+  // to h, so the band is the paper's fall of the peak over 2 h (P4-P5: 437 MPa over 0.15 m, 117
+  // MPa per spacing; P5-P6: 232 MPa, 62 MPa per spacing). Measured at 0d96851: 1262.1 and 603.5.
+  // (The fine scene's 1973 MPa, 44% above, is outside: this band is the quick lattice's.)
+  const double h = 0.04;
+  EXPECT_NEAR(p4, 1369, 2 * h * (1369 - 931.8) / 0.15);
+  EXPECT_NEAR(p6, 699.6, 2 * h * (931.8 - 699.6) / 0.15);
   const double c_p = std::sqrt(20e9 * (1 - 0.25) / ((1 + 0.25) * (1 - 2 * 0.25)) / 2500);
   const double arrival_ms = (0.15 / 6930 + 0.85 / c_p) * 1e3;
   EXPECT_NEAR(v("p1_start_ms"), arrival_ms, (0.04 / c_p + 0.6e-3 / 600) * 1e3);
