@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <string>
 
 #include "cdem/fem/energy.hpp"
@@ -11,7 +12,9 @@
 #include "cdem/fem/jwl.hpp"
 #include "cdem/fem/parallel.hpp"
 #include "cdem/fem/scene.hpp"
+#include "cdem/fem/cst_kernel.hpp"
 #include "cdem/fem/scheduler.hpp"
+#include "cdem/pcmm/elements.hpp"
 #include "cdem/pcmm/particle_builder.hpp"
 #include "test_support.hpp"
 
@@ -40,6 +43,43 @@ nlohmann::json particle_scene(int nx, int ny, double r, const nlohmann::json& ro
   j["time"]["dt_every"] = 1;
   return j;
 }
+
+// The products' work p dV of one step, from positions and pressures only (not from the charge's
+// debit): each element whose three particles are in the charge, weighted by the paper's 1/N
+// (P14; these lattices use the clique cover), its triangle's signed area S from x(n) - v(n-1/2)
+// dt/2 to x(n) + v(n+1/2) dt/2, times its group's pressure p(n). The charge debits f . (v(n-1/2)
+// + v(n+1/2)) dt/2 with f = p w dS/dx at x(n) (charge.hpp), which differs from this area change
+// only by the area's second derivative, a relative O(strain per step).
+class PdVWork {
+ public:
+  // Call after every step (observer): positions x(n+1), velocities v(n+1/2), the step's groups.
+  void step(const pcmm::ParticleSolver& ps, double dt) {
+    const pcmm::Charge& c = *ps.charge();
+    const auto& tri = ps.group_triangles();
+    std::map<std::array<int, 3>, int> group;
+    for (int g = 0; g < static_cast<int>(tri.size()); ++g) group.emplace(tri[g], g);
+    if (v_old_.empty()) v_old_.assign(ps.p.v.size(), 0.0);
+    const auto area = [&](const std::array<int, 3>& t, double sv, const std::vector<double>& v) {
+      double xe[6];
+      for (int k = 0; k < 3; ++k)
+        for (int d = 0; d < 2; ++d) xe[2 * k + d] = ps.p.x[2 * t[k] + d] - dt * ps.p.v[2 * t[k] + d] + sv * v[2 * t[k] + d];
+      return 0.5 * cst_gradients(xe).twice_area;
+    };
+    const auto& keys = ps.elements().keys();
+    for (std::size_t e = 0; e < keys.size(); ++e) {
+      const std::array<int, 3> t = pcmm::canonical_triangle(keys[e]);
+      if (!c.particle(t[0]) || !c.particle(t[1]) || !c.particle(t[2])) continue;
+      const double p = c.group_pressures()[group.at(t)];
+      work_ += p / ps.elements().n()[e] * (area(t, 0.5 * dt, ps.p.v) - area(t, -0.5 * dt, v_old_));
+    }
+    v_old_ = ps.p.v;
+  }
+  double work() const { return work_; }
+
+ private:
+  std::vector<double> v_old_;
+  double work_ = 0;
+};
 
 }  // namespace
 
@@ -164,6 +204,8 @@ TEST(ChargeEnergy, ReleasedEqualsWorkOnTheRockPlusWhatRemainsInTheGas) {
   auto ps = pcmm::build_particles(s, s.models.at("regular"), 0);
   Scheduler sch;
   sch.add(ps.get());
+  PdVWork pdv;
+  sch.add_observer([&](const StepInfo& info, const RunResult&) { pdv.step(*ps, info.dt); });
   sch.run(s.time);
   const pcmm::Charge& c = *ps->charge();
   double fmin = 1;
@@ -176,6 +218,11 @@ TEST(ChargeEnergy, ReleasedEqualsWorkOnTheRockPlusWhatRemainsInTheGas) {
   EXPECT_NEAR(c.released(), 7.0e9 * (count / 2 - 1) * 4 * r * r, 1e-9 * c.released());
   const EnergyLedger l = sch.ledger();
   const double work = c.work(ps->group_triangles(), ps->p), gas = c.gas_energy(ps->group_triangles(), ps->p);
+  double unburned = 0;
+  for (int i = 0; i < ps->size(); ++i) unburned += c.initial_volume(i) * 7.0e9 * (1 - c.burn()[i]);
+  const double in_gas = c.internal_energy() - unburned;
+  std::printf("charge energy: p dV work %.9g J/m, debited %.9g, gas (state) %.9g, released (area) %.9g\n", pdv.work(),
+              work, in_gas, 7.0e9 * (count / 2 - 1) * 4 * r * r);
   EXPECT_NEAR(c.released(), work + gas, 1e-9 * c.released());
   EXPECT_GT(work, 0.05 * c.released());  // the products have pushed the rock
   EXPECT_DOUBLE_EQ(l.explosive, work);
