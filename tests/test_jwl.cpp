@@ -66,19 +66,22 @@ class PdVWork {
       return 0.5 * cst_gradients(xe).twice_area;
     };
     const auto& keys = ps.elements().keys();
+    last_ = 0;
     for (std::size_t e = 0; e < keys.size(); ++e) {
       const std::array<int, 3> t = pcmm::canonical_triangle(keys[e]);
       if (!c.particle(t[0]) || !c.particle(t[1]) || !c.particle(t[2])) continue;
       const double p = c.group_pressures()[group.at(t)];
-      work_ += p / ps.elements().n()[e] * (area(t, 0.5 * dt, ps.p.v) - area(t, -0.5 * dt, v_old_));
+      last_ += p / ps.elements().n()[e] * (area(t, 0.5 * dt, ps.p.v) - area(t, -0.5 * dt, v_old_));
     }
+    work_ += last_;
     v_old_ = ps.p.v;
   }
   double work() const { return work_; }
+  double last_step() const { return last_; }  // the step not yet debited from the particles' energy
 
  private:
   std::vector<double> v_old_;
-  double work_ = 0;
+  double work_ = 0, last_ = 0;
 };
 
 }  // namespace
@@ -221,9 +224,15 @@ TEST(ChargeEnergy, ReleasedEqualsWorkOnTheRockPlusWhatRemainsInTheGas) {
   double unburned = 0;
   for (int i = 0; i < ps->size(); ++i) unburned += c.initial_volume(i) * 7.0e9 * (1 - c.burn()[i]);
   const double in_gas = c.internal_energy() - unburned;
-  std::printf("charge energy: p dV work %.9g J/m, debited %.9g, gas (state) %.9g, released (area) %.9g\n", pdv.work(),
-              work, in_gas, 7.0e9 * (count / 2 - 1) * 4 * r * r);
-  EXPECT_NEAR(c.released(), work + gas, 1e-9 * c.released());
+  std::printf("charge energy: p dV work %.9g J/m (last step %.9g), charge's work %.9g, gas (state) %.9g, released "
+              "(area) %.9g\n", pdv.work(), pdv.last_step(), work, in_gas, 7.0e9 * (count / 2 - 1) * 4 * r * r);
+  // Each term its own way: the work as p dV from positions and group pressures (PdVWork; in 1D
+  // strain a triangle's area is linear in its corners' x, so p dV is the forces' work exactly and
+  // only round-off separates them, ~1e-12 of sums of ~10^5 terms; bound 1e-9), the gas's energy
+  // from the particles' burn state (what the last step's work has not yet been debited from),
+  // the released energy from the charge's area: gas + work = released.
+  EXPECT_NEAR(pdv.work(), work, 1e-9 * work);
+  EXPECT_NEAR(in_gas + pdv.work() - pdv.last_step(), 7.0e9 * (count / 2 - 1) * 4 * r * r, 1e-9 * c.released());
   EXPECT_GT(work, 0.05 * c.released());  // the products have pushed the rock
   EXPECT_DOUBLE_EQ(l.explosive, work);
   const double moved = l.kinetic + l.strain + l.plastic + l.boundary;
