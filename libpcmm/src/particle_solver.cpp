@@ -1,5 +1,7 @@
 #include "cdem/pcmm/particle_solver.hpp"
 
+#include <type_traits>
+
 #include "cdem/pcmm/element_energy.hpp"
 
 #include <algorithm>
@@ -351,50 +353,22 @@ void ParticleSolver::fields(A& a, S& s) {
   a("velocity_before", s.v_before_);
   a("work/external", s.works_.external), a("work/damping", s.works_.damping);
   a("work/boundary", s.works_.boundary), a("work/contact", s.works_.contact);
-  {
-    Scope scope(a, "candidates");
-    CandidateList::fields(a, s.cand_);
-  }
-  {
-    Scope scope(a, "contacts");
-    ContactLists::fields(a, s.contacts_);
-  }
-  {
-    Scope scope(a, "touching");
-    ContactLists::fields(a, s.touching_);
-  }
-  {
-    Scope scope(a, "changes");
-    ContactChanges::fields(a, s.changes_);
-  }
-  {
-    Scope scope(a, "travel");
-    Travel::fields(a, s.travel_);
-  }
-  {
-    Scope scope(a, "contact_margins");
-    ContactMargins::fields(a, s.contact_margins_);
-  }
-  {
-    Scope scope(a, "elements");
-    ElementSystem::fields(a, s.elems_);
-  }
-  {
-    Scope scope(a, "groups");
-    ForceGroups::fields(a, s.groups_);
-  }
-  {
-    Scope scope(a, "gather");
-    GroupGather::fields(a, s.gather_);
-  }
-  {
-    Scope scope(a, "removal");
-    Removal::fields(a, s.removal_);
-  }
-  if (s.charge_) {
-    Scope scope(a, "charge");
-    Charge::fields(a, *s.charge_);
-  }
+  // Each cache in its own group, through its own fields().
+  auto part = [&](const char* name, auto& cache) {
+    Scope scope(a, name);
+    std::remove_cvref_t<decltype(cache)>::fields(a, cache);
+  };
+  part("candidates", s.cand_);
+  part("contacts", s.contacts_);
+  part("touching", s.touching_);
+  part("changes", s.changes_);
+  part("travel", s.travel_);
+  part("contact_margins", s.contact_margins_);
+  part("elements", s.elems_);
+  part("groups", s.groups_);
+  part("gather", s.gather_);
+  part("removal", s.removal_);
+  if (s.charge_) part("charge", *s.charge_);
 }
 
 void ParticleSolver::save(CheckpointWriter& w) const {
